@@ -1,0 +1,1 @@
+# Benchmarks print numbers; they never assert timing. Run them with scripts/bench.sh.

@@ -1,0 +1,1 @@
+# clock: see common/include/sigtrack/clock/

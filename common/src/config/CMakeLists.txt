@@ -1,0 +1,1 @@
+# config: see common/include/sigtrack/config/

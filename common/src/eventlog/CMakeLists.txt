@@ -1,0 +1,1 @@
+# eventlog: see common/include/sigtrack/eventlog/

@@ -1,0 +1,1 @@
+# node: see common/include/sigtrack/node/

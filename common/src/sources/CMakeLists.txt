@@ -1,0 +1,1 @@
+# sources: see common/include/sigtrack/sources/

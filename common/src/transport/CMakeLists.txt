@@ -1,0 +1,1 @@
+# transport: see common/include/sigtrack/transport/

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that sigtrack's build, tests and demo need.
+# Idempotent: packages already present are skipped; safe to run again.
+# Fails with a clear message when a package cannot be installed.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev clang-format
+  # algorithms
+  libeigen3-dev libfftw3-dev libopencv-dev libopencv-contrib-dev libboost-math-dev
+  # I/O and transport
+  libboost-dev libboost-system-dev libasound2-dev alsa-utils libsndfile1-dev libssl-dev
+  # serialization, config, command lines, logging
+  libprotobuf-dev protobuf-compiler libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # real data used by tests (see ../shared/DATA.md)
+  opencv-doc
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+  command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+else
+  SUDO=
+fi
+
+echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+if ! $SUDO apt-get update -qq; then
+  echo "setup: 'apt-get update' failed; check the network or /etc/apt/sources.list" >&2
+  exit 1
+fi
+if ! $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"; then
+  for p in "${missing[@]}"; do
+    apt-cache show "$p" >/dev/null 2>&1 || echo "setup: package '$p' is not available from the configured apt sources" >&2
+  done
+  echo "setup: apt-get install failed for: ${missing[*]}" >&2
+  exit 1
+fi
+echo "setup: done"

@@ -1,0 +1,2 @@
+# Tests mirror the source tree: tests/<module>/<area>/test_<topic>.cpp.
+add_subdirectory(common)

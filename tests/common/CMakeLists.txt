@@ -1,0 +1,3 @@
+foreach(area wire clock config transport sources eventlog node tools)
+  add_subdirectory(${area})
+endforeach()
