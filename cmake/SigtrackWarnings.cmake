@@ -2,5 +2,5 @@
 add_library(sigtrack_warnings INTERFACE)
 target_compile_options(sigtrack_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-  -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wformat=2>)
+  -Wcast-align -Woverloaded-virtual -Wformat=2>)
 add_library(sigtrack::warnings ALIAS sigtrack_warnings)
