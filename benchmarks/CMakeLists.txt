@@ -1,1 +1,2 @@
 # Benchmarks print numbers; they never assert timing. Run them with scripts/bench.sh.
+add_subdirectory(clock_sync)

@@ -1,2 +1,2 @@
 # Injected clocks and clock synchronisation with the time master.
-sigtrack_add_area(clock SOURCES steady_clock.cpp DEPS Threads::Threads)
+sigtrack_add_area(clock SOURCES steady_clock.cpp skewed_clock.cpp clock_sync.cpp DEPS Threads::Threads)
