@@ -1,1 +1,19 @@
-# sources: see common/include/sigtrack/sources/
+# sources: audio, camera and stereo-pair inputs behind one interface each, a backend per scheme
+# (see common/include/sigtrack/sources/). Built-in backends read recordings; ALSA, live cameras
+# and the simulator register theirs from their own libraries.
+sigtrack_add_area(sources
+  SOURCES
+    input_uri.cpp
+    recording_time.cpp
+    backend_registry.cpp
+    natural_order.cpp
+    audio_source.cpp
+    sndfile_audio_source.cpp
+    video_source.cpp
+    opencv_video_file_source.cpp
+    image_folder_source.cpp
+    stereo_source.cpp
+    pair_source.cpp
+  DEPS sigtrack::clock ${OpenCV_LIBS}
+  PRIVATE_DEPS PkgConfig::SNDFILE yaml-cpp)
+target_include_directories(sigtrack_sources PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
