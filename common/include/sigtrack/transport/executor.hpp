@@ -4,6 +4,7 @@
 
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
+#include <chrono>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -19,7 +20,8 @@ class Executor {
 
   boost::asio::io_context& context() { return io_; }
   void start();  // runs the threads; idempotent
-  void stop();   // stops the loop and joins the threads
+  // Lets pending work finish for up to `drain_timeout`, then stops the loop; joins the threads.
+  void stop(std::chrono::milliseconds drain_timeout = std::chrono::milliseconds(300));
 
  private:
   boost::asio::io_context io_;
