@@ -118,6 +118,11 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
     return s;
   }
 
+  std::size_t queued_frames() const {
+    std::lock_guard lock(qmu_);
+    return queue_.frames();
+  }
+
   bool idle() const {
     std::lock_guard lock(qmu_);
     return queue_.empty() && !writing_;
@@ -260,10 +265,12 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
     }
     topics_ = requested_;
     phase_ = Phase::kReady;
-    ready_.store(true, std::memory_order_release);
     v1::AuthResult result;
     result.set_accepted(true);
+    // Queue the result before any event can be: publish() on another thread starts sending
+    // events to this peer the moment ready_ is set.
     send(v1::AUTH_RESULT, result);
+    ready_.store(true, std::memory_order_release);
     std::string names;
     for (auto t : wire::all_event_types())
       if (topics_.test(static_cast<std::size_t>(t)))
@@ -510,6 +517,13 @@ std::size_t Publisher::subscriber_count() const {
   std::lock_guard lock(state_->mu);
   return static_cast<std::size_t>(std::count_if(state_->sessions.begin(), state_->sessions.end(),
                                                 [](const auto& s) { return s->ready(); }));
+}
+
+std::size_t Publisher::deepest_queue_frames() const {
+  std::lock_guard lock(state_->mu);
+  std::size_t deepest = 0;
+  for (const auto& s : state_->sessions) deepest = std::max(deepest, s->queued_frames());
+  return deepest;
 }
 
 PublisherStats Publisher::stats() const {

@@ -72,6 +72,8 @@ class Publisher {
   std::size_t subscriber_count(v1::MessageType type) const;
   std::size_t subscriber_count() const;
   PublisherStats stats() const;
+  // Frames waiting in the fullest peer queue (a replay tool paces itself by it).
+  std::size_t deepest_queue_frames() const;
 
   class Session;  // one connection (internal)
 
