@@ -124,3 +124,4 @@ inline std::optional<std::string> field(const std::string& text, const std::stri
 }
 
 }  // namespace sigtrack::testing
+
