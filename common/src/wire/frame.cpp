@@ -51,6 +51,7 @@ const char* to_string(FrameError error) {
     case FrameError::kNone: return "no error";
     case FrameError::kBadMagic: return "bad magic";
     case FrameError::kBadVersion: return "unsupported protocol version";
+    case FrameError::kBadFlags: return "reserved flag bits set";
     case FrameError::kTooLarge: return "frame larger than the configured maximum";
     case FrameError::kUnknownType: return "unknown message type";
     case FrameError::kBadPayload: return "payload does not parse";
@@ -108,6 +109,10 @@ bool FrameDecoder::check_header() {
                          (static_cast<std::uint32_t>(p[10]) << 8) | static_cast<std::uint32_t>(p[11]);
   if (header.version != kProtocolVersion) {
     error_ = FrameError::kBadVersion;
+    return false;
+  }
+  if (header.flags != 0) {
+    error_ = FrameError::kBadFlags;
     return false;
   }
   if (!is_known_type(header.type)) {

@@ -77,6 +77,14 @@ TEST(FrameDecoder, RejectsOtherVersion) {
   EXPECT_EQ(decoder.error(), FrameError::kBadVersion);
 }
 
+TEST(FrameDecoder, RejectsReservedFlags) {
+  std::string frame = encode_frame(v1::HEARTBEAT, std::string_view("a"));
+  frame[5] = 0x01;
+  FrameDecoder decoder;
+  EXPECT_FALSE(decoder.feed(frame));
+  EXPECT_EQ(decoder.error(), FrameError::kBadFlags);
+}
+
 TEST(FrameDecoder, RejectsUnknownType) {
   std::string frame = encode_frame(v1::HEARTBEAT, std::string_view("a"));
   frame[6] = 0x7f;

@@ -3,7 +3,7 @@
 //
 //   offset 0  4 bytes  magic "SIGT"
 //   offset 4  1 byte   protocol version (kProtocolVersion)
-//   offset 5  1 byte   flags (0; reserved)
+//   offset 5  1 byte   flags (reserved: must be 0 in version 1)
 //   offset 6  2 bytes  message type (sigtrack.v1.MessageType), big-endian
 //   offset 8  4 bytes  payload length in bytes, big-endian
 //
@@ -46,6 +46,7 @@ enum class FrameError {
   kNone,
   kBadMagic,
   kBadVersion,
+  kBadFlags,
   kTooLarge,
   kUnknownType,
   kBadPayload,  // set by the caller when the payload does not parse
