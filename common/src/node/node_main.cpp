@@ -58,6 +58,17 @@ NodeContext::NodeContext(std::string program, CommonOptions common, std::vector<
   else
     params_ = config::load_config_file(path);
   params_.apply_overrides(param_overrides_);
+  // Every node file starts with a `node` section (config/README.md).
+  if (auto node = params_.root().optional_section("node")) {
+    const auto file_name = node->get<std::string>("name", common_.name);
+    if (!common_.name_given) common_.name = file_name;
+    cycle_ms_ = node->get_in_range<double>("cycle_ms", 0.0, 0.0, 60'000.0);
+    status_interval_ = std::chrono::milliseconds(
+        node->get_in_range<std::int64_t>("status_interval_ms", 1000, 0, 3'600'000));
+    if (auto dep = node->optional_path("deployment"); dep && !common_.deployment_given)
+      common_.deployment_path = dep->string();
+  }
+  if (common_.name != logger_->name()) logger_ = make_node_logger(common_.name, common_.log_level);
 }
 
 const config::Deployment& NodeContext::deployment() {
@@ -76,6 +87,7 @@ NodeRuntime& NodeContext::runtime() {
     s.deployment = deployment();
     s.key = config::load_shared_key(s.deployment.auth);
     s.logger = logger_;
+    s.status_interval = status_interval_;
     if (!common_.listen.empty()) s.listen_override = parse_host_port(common_.listen);
     runtime_ = std::make_unique<NodeRuntime>(std::move(s));
   }
@@ -95,11 +107,12 @@ int run_node_main(int argc, char** argv, const NodeProgram& program) {
   common.config_path = (dir / (program.node + ".yaml")).string();
   common.deployment_path = (dir / "deployment.yaml").string();
   app.add_option("--config", common.config_path, "Parameter file")->capture_default_str();
-  app.add_option("--deployment", common.deployment_path, "Deployment file (nodes, hosts, ports, key)")
-      ->capture_default_str();
+  auto* deployment_opt =
+      app.add_option("--deployment", common.deployment_path, "Deployment file (nodes, hosts, ports, key)")
+          ->capture_default_str();
   app.add_option("--log-level", common.log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str();
-  app.add_option("--name", common.name, "This instance's node name")->capture_default_str();
+  auto* name_opt = app.add_option("--name", common.name, "This instance's node name")->capture_default_str();
   app.add_option("--listen", common.listen, "HOST:PORT to publish on instead of the deployment's");
   if (program.add_options) program.add_options(app);
   try {
@@ -109,6 +122,8 @@ int run_node_main(int argc, char** argv, const NodeProgram& program) {
   }
   try {
     // Extras left by CLI11, in their original order (subcommands keep their own).
+    common.deployment_given = deployment_opt->count() > 0;
+    common.name_given = name_opt->count() > 0;
     std::vector<std::string> extras = app.remaining(true);
     for (const auto* sub : app.get_subcommands()) {
       auto rest = sub->remaining(true);

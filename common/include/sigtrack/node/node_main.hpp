@@ -35,6 +35,8 @@ struct CommonOptions {
   std::string log_level = "info";
   std::string name;
   std::string listen;  // host:port, overrides the deployment's endpoint for this instance
+  bool deployment_given = false;  // --deployment on the command line beats node.deployment
+  bool name_given = false;
 };
 
 class NodeContext {
@@ -53,6 +55,9 @@ class NodeContext {
   // Call once every parameter is read: unknown keys (typos) are errors naming file and line.
   void check_params() const { params_.check_all_keys_used(); }
 
+  // The parameter file's `node` section: cycle and status period (paper 2, Table 2).
+  double cycle_ms() const { return cycle_ms_; }
+
   // The deployment and shared key are loaded on first use: offline batch runs need neither.
   const config::Deployment& deployment();
   // The node runtime (network, clock sync, status), created on first use.
@@ -67,6 +72,8 @@ class NodeContext {
   std::shared_ptr<spdlog::logger> logger_;
   std::optional<config::Deployment> deployment_;
   std::unique_ptr<NodeRuntime> runtime_;
+  double cycle_ms_ = 0;
+  std::chrono::milliseconds status_interval_{1000};
 };
 
 struct NodeProgram {
