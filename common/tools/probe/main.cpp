@@ -115,6 +115,7 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
 
   std::mutex mu;
   std::uint64_t received = 0, gaps = 0, expected_seq = 0;
+  clock::Nanos first_ns = 0, last_ns = 0;
   std::vector<double> latency_us;
   latency_us.reserve(1 << 20);
   std::atomic<std::uint64_t> connects{0};
@@ -125,7 +126,8 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
         const auto now = clk.now_ns();
         const auto* h = wire::header_of(m);
         std::lock_guard lock(mu);
-        ++received;
+        if (received++ == 0) first_ns = now;
+        last_ns = now;
         // Same host: the sender's monotonic capture time is comparable with ours.
         latency_us.push_back(static_cast<double>(now - h->local_capture_time_ns()) / 1e3);
         if (expected_seq != 0 && h->sequence() != expected_seq) ++gaps;
@@ -163,9 +165,11 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
     }
   }
   std::lock_guard lock(mu);
-  std::cout << fmt::format("received={} connects={} gaps={} latency_us_p50={:.1f} latency_us_p99={:.1f} "
-                           "latency_us_p999={:.1f} latency_us_max={:.1f}",
-                           received, connects.load(), gaps, percentile(latency_us, 0.5), percentile(latency_us, 0.99),
+  const double span_s = static_cast<double>(last_ns - first_ns) / 1e9;
+  std::cout << fmt::format("received={} connects={} gaps={} span_s={:.3f} rate_hz={:.0f} latency_us_p50={:.1f} "
+                           "latency_us_p99={:.1f} latency_us_p999={:.1f} latency_us_max={:.1f}",
+                           received, connects.load(), gaps, span_s,
+                           span_s > 0 ? static_cast<double>(received - 1) / span_s : 0.0, percentile(latency_us, 0.5), percentile(latency_us, 0.99),
                            percentile(latency_us, 0.999), percentile(latency_us, 1.0))
             << std::endl;
   if (status == 0 && o.check_order && gaps > 0) {
