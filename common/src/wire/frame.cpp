@@ -48,13 +48,20 @@ std::string encode_frame(v1::MessageType type, const google::protobuf::Message& 
 
 const char* to_string(FrameError error) {
   switch (error) {
-    case FrameError::kNone: return "no error";
-    case FrameError::kBadMagic: return "bad magic";
-    case FrameError::kBadVersion: return "unsupported protocol version";
-    case FrameError::kBadFlags: return "reserved flag bits set";
-    case FrameError::kTooLarge: return "frame larger than the configured maximum";
-    case FrameError::kUnknownType: return "unknown message type";
-    case FrameError::kBadPayload: return "payload does not parse";
+    case FrameError::kNone:
+      return "no error";
+    case FrameError::kBadMagic:
+      return "bad magic";
+    case FrameError::kBadVersion:
+      return "unsupported protocol version";
+    case FrameError::kBadFlags:
+      return "reserved flag bits set";
+    case FrameError::kTooLarge:
+      return "frame larger than the configured maximum";
+    case FrameError::kUnknownType:
+      return "unknown message type";
+    case FrameError::kBadPayload:
+      return "payload does not parse";
   }
   return "?";
 }
@@ -104,9 +111,9 @@ bool FrameDecoder::check_header() {
   header.version = p[4];
   header.flags = p[5];
   header.type = static_cast<std::uint16_t>((p[6] << 8) | p[7]);
-  header.payload_bytes = (static_cast<std::uint32_t>(p[8]) << 24) |
-                         (static_cast<std::uint32_t>(p[9]) << 16) |
-                         (static_cast<std::uint32_t>(p[10]) << 8) | static_cast<std::uint32_t>(p[11]);
+  header.payload_bytes =
+      (static_cast<std::uint32_t>(p[8]) << 24) | (static_cast<std::uint32_t>(p[9]) << 16) |
+      (static_cast<std::uint32_t>(p[10]) << 8) | static_cast<std::uint32_t>(p[11]);
   if (header.version != kProtocolVersion) {
     error_ = FrameError::kBadVersion;
     return false;

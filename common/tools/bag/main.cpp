@@ -44,7 +44,8 @@ std::vector<v1::MessageType> parse_topics(const std::vector<std::string>& names)
     const auto t = wire::topic_from_name(n);
     if (!t) {
       std::string all;
-      for (auto e : wire::all_event_types()) all += (all.empty() ? "" : ", ") + std::string(wire::topic_name(e));
+      for (auto e : wire::all_event_types())
+        all += (all.empty() ? "" : ", ") + std::string(wire::topic_name(e));
       throw std::invalid_argument("--topics: unknown topic '" + n + "' (expected: " + all + ")");
     }
     out.push_back(*t);
@@ -62,7 +63,8 @@ int run_record(node::NodeContext& ctx, const Options& o) {
   std::uint64_t written = 0;
   std::string write_error;
   auto record = [&](const std::string& source) {
-    return [&, source](v1::MessageType type, const std::string& payload, const google::protobuf::Message&) {
+    return [&, source](v1::MessageType type, const std::string& payload,
+                       const google::protobuf::Message&) {
       std::lock_guard lock(mu);
       if (!write_error.empty()) return;
       try {
@@ -86,7 +88,8 @@ int run_record(node::NodeContext& ctx, const Options& o) {
         if (n.name != ctx.name()) from.push_back(n.name);
     for (const auto& n : from) {
       const auto* ep = rt.deployment().find(n);
-      if (ep == nullptr) throw std::invalid_argument("--from: node '" + n + "' is not in the deployment");
+      if (ep == nullptr)
+        throw std::invalid_argument("--from: node '" + n + "' is not in the deployment");
       rt.subscribe(n, topics, record(n));
     }
     ctx.log().info("recording {} topics from {} nodes into {}", topics.size(), from.size(), o.out);
@@ -117,7 +120,8 @@ int run_record(node::NodeContext& ctx, const Options& o) {
 // Reports damage after delivering every good record.
 int finish_reading(node::NodeContext& ctx, const eventlog::EventLogReader& reader) {
   if (reader.error()) {
-    ctx.log().error("{} (the {} records before it were read)", reader.error()->message(), reader.records_read());
+    ctx.log().error("{} (the {} records before it were read)", reader.error()->message(),
+                    reader.records_read());
     return 1;
   }
   return 0;
@@ -139,13 +143,15 @@ int run_play(node::NodeContext& ctx, const Options& o) {
     if (it != publishers.end()) return it->second ? *it->second : rt.publisher();
     const auto* ep = rt.deployment().find(node);
     if (ep == nullptr || node == ctx.name()) {
-      ctx.log().warn("node '{}' of the log is not in the deployment: its events go out on the bag's port", node);
+      ctx.log().warn(
+          "node '{}' of the log is not in the deployment: its events go out on the bag's port",
+          node);
       publishers[node] = nullptr;
       return rt.publisher();
     }
     auto opts = node::transport_options(rt.deployment(), node, rt.options().key);
-    auto pub = std::make_unique<transport::Publisher>(rt.executor().context(), opts, "0.0.0.0", ep->port,
-                                                      rt.clock(), rt.logger());
+    auto pub = std::make_unique<transport::Publisher>(rt.executor().context(), opts, "0.0.0.0",
+                                                      ep->port, rt.clock(), rt.logger());
     pub->start();
     ctx.log().info("replaying '{}' events on port {}", node, ep->port);
     return *(publishers[node] = std::move(pub));
@@ -170,12 +176,13 @@ int run_play(node::NodeContext& ctx, const Options& o) {
   while (subscribers() < o.wait_subscribers) {
     if (rt.wait_for_stop(milliseconds(5))) return 0;
     if (rt.clock().now_ns() > deadline) {
-      ctx.log().error("only {} of {} subscribers connected within {} s", subscribers(), o.wait_subscribers,
-                      o.wait_timeout_s);
+      ctx.log().error("only {} of {} subscribers connected within {} s", subscribers(),
+                      o.wait_subscribers, o.wait_timeout_s);
       return 4;
     }
   }
-  ctx.log().info("playing {} events from {} at {} pace", records.size(), o.log_path, sources::pace_name(pace));
+  ctx.log().info("playing {} events from {} at {} pace", records.size(), o.log_path,
+                 sources::pace_name(pace));
   const auto start_ns = rt.clock().now_ns();
   const auto first_ns = records.empty() ? 0 : records.front().first.arrival_time_ns;
   std::uint64_t played = 0;
@@ -184,11 +191,13 @@ int run_play(node::NodeContext& ctx, const Options& o) {
   const std::size_t high_water = std::max<std::size_t>(1, rt.options().max_queue_frames / 2);
   for (const auto& [r, node] : records) {
     if (rt.stop_requested()) break;
-    if (pace == sources::Pace::kRealtime) rt.clock().sleep_until_ns(start_ns + (r.arrival_time_ns - first_ns));
+    if (pace == sources::Pace::kRealtime)
+      rt.clock().sleep_until_ns(start_ns + (r.arrival_time_ns - first_ns));
     auto& pub = publisher_for(node);
     while (pub.deepest_queue_frames() >= high_water && !rt.stop_requested())
       std::this_thread::sleep_for(std::chrono::microseconds(200));
-    pub.publish_frame(r.type, std::make_shared<const std::string>(wire::encode_frame(r.type, r.payload)));
+    pub.publish_frame(r.type,
+                      std::make_shared<const std::string>(wire::encode_frame(r.type, r.payload)));
     ++played;
   }
   for (auto& [name, p] : publishers)
@@ -214,7 +223,8 @@ int run_convert(node::NodeContext& ctx, const Options& o) {
   const auto result = eventlog::convert_log(o.log_path, o.convert_out);
   ctx.log().info("converted {} records from {} to {}", result.records, o.log_path, o.convert_out);
   if (result.error) {
-    ctx.log().error("{} (the {} records before it were converted)", result.error->message(), result.records);
+    ctx.log().error("{} (the {} records before it were converted)", result.error->message(),
+                    result.records);
     return 1;
   }
   return 0;
@@ -235,7 +245,8 @@ int run_info(node::NodeContext& ctx, const Options& o) {
     ++by_node[h ? h->node() : std::string("?")];
   }
   std::cout << fmt::format("file: {}\nformat: {}\nevents: {}\nspan_s: {:.3f}\n", o.log_path,
-                           eventlog::to_string(reader->format()), n, static_cast<double>(last - first) / 1e9);
+                           eventlog::to_string(reader->format()), n,
+                           static_cast<double>(last - first) / 1e9);
   for (const auto& [t, c] : by_topic) std::cout << fmt::format("topic.{}: {}\n", t, c);
   for (const auto& [t, c] : by_node) std::cout << fmt::format("node.{}: {}\n", t, c);
   return finish_reading(ctx, *reader);
@@ -255,7 +266,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     record = app.add_subcommand("record", "Record events from running nodes into a log");
     record->add_option("--out,-o", o.out, "Log to write (.siglog or .jsonl)")->required();
-    record->add_option("--from", o.from, "Deployment nodes to record (default: all others)")->delimiter(',');
+    record->add_option("--from", o.from, "Deployment nodes to record (default: all others)")
+        ->delimiter(',');
     record->add_option("--endpoint", o.endpoint, "Record one publisher at HOST:PORT instead");
     record->add_option("--topics", o.topics, "Topics (default: all)")->delimiter(',');
     record->add_option("--flush-interval", o.flush_interval_s, "Seconds between flushes to disk")
@@ -264,8 +276,10 @@ int main(int argc, char** argv) {
     play->add_option("log", o.log_path, "Log to play")->required()->check(CLI::ExistingFile);
     play->add_option("--pace", o.pace, "realtime (recorded pace) or fast")->capture_default_str();
     play->add_flag("--on-bag-port", o.on_bag_port, "Publish everything on the bag's own port");
-    play->add_option("--wait-subscribers", o.wait_subscribers, "Start once this many subscribers are in");
-    play->add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for them")->capture_default_str();
+    play->add_option("--wait-subscribers", o.wait_subscribers,
+                     "Start once this many subscribers are in");
+    play->add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for them")
+        ->capture_default_str();
     dump = app.add_subcommand("dump", "Print a log as JSON lines");
     dump->add_option("log", o.log_path, "Log to print")->required()->check(CLI::ExistingFile);
     convert = app.add_subcommand("convert", "Convert between .siglog and .jsonl");

@@ -63,14 +63,16 @@ int run_publish(node::NodeContext& ctx, const PublishOptions& o) {
   while (pub.subscriber_count(v1::SOUND_EVENT) < o.wait_subscribers) {
     if (rt.wait_for_stop(milliseconds(5))) return 0;
     if (clk.now_ns() > wait_deadline) {
-      ctx.log().error("only {} of {} subscribers connected within {} s", pub.subscriber_count(v1::SOUND_EVENT),
-                      o.wait_subscribers, o.wait_timeout_s);
+      ctx.log().error("only {} of {} subscribers connected within {} s",
+                      pub.subscriber_count(v1::SOUND_EVENT), o.wait_subscribers, o.wait_timeout_s);
       return 4;
     }
   }
   auto event = make_event(o.payload_bytes);
-  ctx.log().info("publishing {} events of {} bytes at {}", o.count == 0 ? std::string("endless") : std::to_string(o.count),
-                 event.ByteSizeLong(), o.rate_hz > 0 ? fmt::format("{} Hz", o.rate_hz) : std::string("full speed"));
+  ctx.log().info("publishing {} events of {} bytes at {}",
+                 o.count == 0 ? std::string("endless") : std::to_string(o.count),
+                 event.ByteSizeLong(),
+                 o.rate_hz > 0 ? fmt::format("{} Hz", o.rate_hz) : std::string("full speed"));
   const auto start = clk.now_ns();
   std::uint64_t i = 0;
   while ((o.count == 0 || i < o.count) && !rt.stop_requested()) {
@@ -84,9 +86,11 @@ int run_publish(node::NodeContext& ctx, const PublishOptions& o) {
   const double elapsed = static_cast<double>(clk.now_ns() - start) / 1e9;
   pub.wait_until_idle(milliseconds(static_cast<std::int64_t>(o.linger_s * 1000)));
   const auto stats = pub.stats();
-  std::cout << fmt::format("published={} elapsed_s={:.3f} rate_hz={:.0f} dropped={} peers={}", i, elapsed,
-                           static_cast<double>(i) / elapsed, stats.dropped, stats.peers.size());
-  for (const auto& p : stats.peers) std::cout << fmt::format(" peer.{}.dropped={}", p.node, p.dropped);
+  std::cout << fmt::format("published={} elapsed_s={:.3f} rate_hz={:.0f} dropped={} peers={}", i,
+                           elapsed, static_cast<double>(i) / elapsed, stats.dropped,
+                           stats.peers.size());
+  for (const auto& p : stats.peers)
+    std::cout << fmt::format(" peer.{}.dropped={}", p.node, p.dropped);
   std::cout << std::endl;
   rt.shutdown();
   return 0;
@@ -94,7 +98,8 @@ int run_publish(node::NodeContext& ctx, const PublishOptions& o) {
 
 double percentile(std::vector<double>& v, double q) {
   if (v.empty()) return NAN;
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())));
+  const auto k = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -132,7 +137,8 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
         latency_us.push_back(static_cast<double>(now - h->local_capture_time_ns()) / 1e3);
         if (expected_seq != 0 && h->sequence() != expected_seq) ++gaps;
         expected_seq = h->sequence() + 1;
-        if (o.stall_after > 0 && received == o.stall_after && sub_ptr != nullptr) sub_ptr->set_paused(true);
+        if (o.stall_after > 0 && received == o.stall_after && sub_ptr != nullptr)
+          sub_ptr->set_paused(true);
       });
   sub_ptr = &sub;
   sub.on_connection([&](bool up) {
@@ -158,20 +164,23 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
     }
     if (o.count > 0 && got >= o.count && connects >= o.min_connects) break;
     if (clk.now_ns() > deadline) {
-      ctx.log().error("timeout after {} s: received {} of {}, {} connections", o.timeout_s, got, o.count,
-                      connects.load());
+      ctx.log().error("timeout after {} s: received {} of {}, {} connections", o.timeout_s, got,
+                      o.count, connects.load());
       status = 4;
       break;
     }
   }
   std::lock_guard lock(mu);
   const double span_s = static_cast<double>(last_ns - first_ns) / 1e9;
-  std::cout << fmt::format("received={} connects={} gaps={} span_s={:.3f} rate_hz={:.0f} latency_us_p50={:.1f} "
-                           "latency_us_p99={:.1f} latency_us_p999={:.1f} latency_us_max={:.1f}",
-                           received, connects.load(), gaps, span_s,
-                           span_s > 0 ? static_cast<double>(received - 1) / span_s : 0.0, percentile(latency_us, 0.5), percentile(latency_us, 0.99),
-                           percentile(latency_us, 0.999), percentile(latency_us, 1.0))
-            << std::endl;
+  std::cout
+      << fmt::format(
+             "received={} connects={} gaps={} span_s={:.3f} rate_hz={:.0f} latency_us_p50={:.1f} "
+             "latency_us_p99={:.1f} latency_us_p999={:.1f} latency_us_max={:.1f}",
+             received, connects.load(), gaps, span_s,
+             span_s > 0 ? static_cast<double>(received - 1) / span_s : 0.0,
+             percentile(latency_us, 0.5), percentile(latency_us, 0.99),
+             percentile(latency_us, 0.999), percentile(latency_us, 1.0))
+      << std::endl;
   if (status == 0 && o.check_order && gaps > 0) {
     ctx.log().error("{} sequence gaps or reorderings", gaps);
     status = 3;
@@ -190,29 +199,44 @@ int main(int argc, char** argv) {
   node::NodeProgram program;
   program.program = "sig-probe";
   program.node = "probe";
-  program.summary = "sig-probe: publish or receive synthetic events to test a link (throughput, latency, loss)";
+  program.summary =
+      "sig-probe: publish or receive synthetic events to test a link (throughput, latency, loss)";
   program.config_required = false;
   program.add_options = [&](CLI::App& app) {
     app.require_subcommand(1);
-    publish_cmd = app.add_subcommand("publish", "Publish synthetic sound events on --listen or the deployment port");
-    publish_cmd->add_option("--count", pub.count, "Events to publish (0 = until stopped)")->capture_default_str();
-    publish_cmd->add_option("--rate", pub.rate_hz, "Events per second (0 = as fast as possible)")->capture_default_str();
-    publish_cmd->add_option("--payload-bytes", pub.payload_bytes, "Approximate event size")->capture_default_str();
-    publish_cmd->add_option("--wait-subscribers", pub.wait_subscribers, "Start once this many subscribers are in")
+    publish_cmd = app.add_subcommand(
+        "publish", "Publish synthetic sound events on --listen or the deployment port");
+    publish_cmd->add_option("--count", pub.count, "Events to publish (0 = until stopped)")
         ->capture_default_str();
-    publish_cmd->add_option("--wait-timeout", pub.wait_timeout_s, "Seconds to wait for them")->capture_default_str();
-    publish_cmd->add_option("--linger", pub.linger_s, "Seconds to let queues drain at the end")->capture_default_str();
+    publish_cmd->add_option("--rate", pub.rate_hz, "Events per second (0 = as fast as possible)")
+        ->capture_default_str();
+    publish_cmd->add_option("--payload-bytes", pub.payload_bytes, "Approximate event size")
+        ->capture_default_str();
+    publish_cmd
+        ->add_option("--wait-subscribers", pub.wait_subscribers,
+                     "Start once this many subscribers are in")
+        ->capture_default_str();
+    publish_cmd->add_option("--wait-timeout", pub.wait_timeout_s, "Seconds to wait for them")
+        ->capture_default_str();
+    publish_cmd->add_option("--linger", pub.linger_s, "Seconds to let queues drain at the end")
+        ->capture_default_str();
     subscribe_cmd = app.add_subcommand("subscribe", "Receive events from a publisher and report");
     subscribe_cmd->add_option("--from", sub.from, "Publisher HOST:PORT")->required();
-    subscribe_cmd->add_option("--expect-node", sub.expect_node, "Publisher's node name (empty = any)");
+    subscribe_cmd->add_option("--expect-node", sub.expect_node,
+                              "Publisher's node name (empty = any)");
     subscribe_cmd->add_option("--topics", sub.topics, "Topics to receive")->capture_default_str();
-    subscribe_cmd->add_option("--count", sub.count, "Exit after this many events (0 = until stopped)");
-    subscribe_cmd->add_flag("--check-order", sub.check_order, "Exit 3 if sequence numbers skip or go back");
-    subscribe_cmd->add_option("--stall-after", sub.stall_after, "Stop reading after this many events");
+    subscribe_cmd->add_option("--count", sub.count,
+                              "Exit after this many events (0 = until stopped)");
+    subscribe_cmd->add_flag("--check-order", sub.check_order,
+                            "Exit 3 if sequence numbers skip or go back");
+    subscribe_cmd->add_option("--stall-after", sub.stall_after,
+                              "Stop reading after this many events");
     subscribe_cmd->add_option("--stall-seconds", sub.stall_s, "...and stay connected this long");
-    subscribe_cmd->add_option("--min-connects", sub.min_connects, "Exit only after this many connections")
+    subscribe_cmd
+        ->add_option("--min-connects", sub.min_connects, "Exit only after this many connections")
         ->capture_default_str();
-    subscribe_cmd->add_option("--timeout", sub.timeout_s, "Seconds before giving up (exit 4)")->capture_default_str();
+    subscribe_cmd->add_option("--timeout", sub.timeout_s, "Seconds before giving up (exit 4)")
+        ->capture_default_str();
   };
   program.run = [&](node::NodeContext& ctx) {
     if (publish_cmd->parsed()) return run_publish(ctx, pub);

@@ -1,6 +1,5 @@
-#include <gtest/gtest.h>
-
 #include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include "sigtrack/wire/frame.hpp"
 #include "sigtrack/wire/messages.hpp"

@@ -35,9 +35,9 @@ v1::Header* mutable_header_of(google::protobuf::Message& message);
 // Compile-time mapping for the typed API.
 template <typename T>
 struct MessageTypeOf;
-#define SIGTRACK_MESSAGE_TYPE(Cls, Enum) \
-  template <>                            \
-  struct MessageTypeOf<v1::Cls> {        \
+#define SIGTRACK_MESSAGE_TYPE(Cls, Enum)               \
+  template <>                                          \
+  struct MessageTypeOf<v1::Cls> {                      \
     static constexpr v1::MessageType value = v1::Enum; \
   };
 SIGTRACK_MESSAGE_TYPE(Hello, HELLO)
