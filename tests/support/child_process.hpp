@@ -31,13 +31,6 @@ inline std::filesystem::path bin_dir() {
   return dir;
 }
 
-inline std::filesystem::path make_temp_dir(const std::string& tag) {
-  auto base = std::filesystem::temp_directory_path() / ("sigtrack-" + tag + "-XXXXXX");
-  std::string s = base.string();
-  if (mkdtemp(s.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return s;
-}
-
 // A loopback port nobody listens on right now (bind to 0, read it, release it).
 inline std::uint16_t free_port() {
   boost::asio::io_context io;

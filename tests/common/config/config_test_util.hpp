@@ -2,6 +2,8 @@
 // Helpers for the config tests: catching the ConfigError a call throws, and temporary folders.
 
 #include <gtest/gtest.h>
+
+#include "../../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -26,32 +28,6 @@ ConfigError error_of(F&& f) {
 }
 
 // A fresh folder under the system's temp dir, removed with the object.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("sigtrack-config-" + std::to_string(::getpid()) + "-" + info->name());
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path write(const std::string& name, std::string_view text) const {
-    const auto file = path_ / name;
-    std::filesystem::create_directories(file.parent_path());
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = sigtrack::testing::TempDir;
 
 }  // namespace sigtrack::config::testing

@@ -5,6 +5,8 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
+
+#include "../../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -154,17 +156,10 @@ inline void write_file(const fs::path& path, const std::string& bytes) {
 // A fresh directory per test, removed afterwards.
 class EventLogTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("sigtrack-eventlog-" + std::to_string(::getpid()) + "-" +
-                                        info->test_suite_name() + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return (tmp_ / name).string(); }
 
-  fs::path dir_;
+  sigtrack::testing::TempDir tmp_{"eventlog"};
+  const fs::path& dir_ = tmp_.path();
 };
 
 }  // namespace sigtrack::eventlog::testing

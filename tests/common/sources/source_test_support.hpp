@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../../support/temp_dir.hpp"
+
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -26,26 +28,7 @@ inline ::testing::AssertionResult have_debian_file(const std::filesystem::path& 
 }
 
 // A fresh folder under $TMPDIR, removed with everything in it at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "sigtrack-sources-XXXXXX");
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = sigtrack::testing::TempDir;
 
 template <typename E, typename F>
 ::testing::AssertionResult throws_with(F&& f, std::string_view needle) {

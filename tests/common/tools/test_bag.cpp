@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "../../support/child_process.hpp"
+#include "../../support/temp_dir.hpp"
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/wire/messages.hpp"
 
@@ -41,8 +42,8 @@ using testing::field;
 
 class Bag : public ::testing::Test {
  protected:
-  std::filesystem::path dir = testing::make_temp_dir("bag");
-  void TearDown() override { std::filesystem::remove_all(dir); }
+  testing::TempDir tmp{"bag"};
+  const std::filesystem::path& dir = tmp.path();
   std::string ep(std::uint16_t port) const { return "127.0.0.1:" + std::to_string(port); }
 
   // Records `n` probe events from a live publisher into `log`.

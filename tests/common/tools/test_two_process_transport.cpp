@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "../../support/child_process.hpp"
+#include "../../support/temp_dir.hpp"
 
 namespace sigtrack {
 namespace {
@@ -18,19 +19,22 @@ std::uint64_t u64(const std::string& text, const std::string& key) {
 
 class TwoProcess : public ::testing::Test {
  protected:
-  std::filesystem::path dir = testing::make_temp_dir("twoproc");
+  testing::TempDir tmp{"twoproc"};
+  const std::filesystem::path& dir = tmp.path();
   std::uint16_t port = testing::free_port();
   std::string endpoint() const { return "127.0.0.1:" + std::to_string(port); }
-  void TearDown() override { std::filesystem::remove_all(dir); }
 };
 
 TEST_F(TwoProcess, AMillionSmallEventsArriveInOrderWithoutLoss) {
   // The queue bound is raised so that a scheduling hiccup of the subscriber (2 cores, other
   // tests running) is absorbed rather than dropped: the claim is "no loss when it keeps up".
+  // The publisher lingers until its queue is drained: a subscriber slower than 250 kHz (sanitizer
+  // builds reach about 90 kHz) would otherwise lose the tail when the publisher exits.
   ChildProcess pub("sig-probe",
                    {"publish", "--count", "1000000", "--rate", "250000", "--payload-bytes", "100", "--listen",
                     endpoint(), "--name", "sound", "--deployment.transport.max_queue_frames", "1000000",
-                    "--deployment.transport.max_queue_bytes", "536870912", "--wait-timeout", "20"},
+                    "--deployment.transport.max_queue_bytes", "536870912", "--wait-timeout", "20",
+                    "--linger", "30"},
                    dir, "pub");
   ChildProcess sub("sig-probe",
                    {"subscribe", "--from", endpoint(), "--expect-node", "sound", "--count", "1000000",
