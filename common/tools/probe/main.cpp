@@ -170,6 +170,9 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
       break;
     }
   }
+  // Stop the subscription before reading the totals: its handler takes `mu` on the I/O thread,
+  // which shutdown() joins, so holding `mu` across shutdown() would deadlock.
+  rt.shutdown(milliseconds(100));
   std::lock_guard lock(mu);
   const double span_s = static_cast<double>(last_ns - first_ns) / 1e9;
   std::cout
@@ -185,7 +188,6 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
     ctx.log().error("{} sequence gaps or reorderings", gaps);
     status = 3;
   }
-  rt.shutdown(milliseconds(100));
   return status;
 }
 
