@@ -100,6 +100,25 @@ TEST_F(Bag, PlaysALogIntoALiveSubscriber) {
   EXPECT_EQ(field(play.out(), "played"), "500");
 }
 
+TEST_F(Bag, PlaysEachEventOnItsSendersPortAsThatNode) {
+  // What a running system sees on replay: association connects to "sound" where the deployment
+  // says, expects the node to be "sound", and gets the recorded events there.
+  const auto log = dir / "run.siglog";
+  record(log, 300);
+  const auto port = testing::free_port();
+  const std::string port_override = std::to_string(port);
+  ChildProcess play("sig-bag", {"play", log.string(), "--pace", "fast", "--wait-subscribers", "1",
+                                "--deployment.nodes.sound.port", port_override},
+                    dir, "play");
+  ChildProcess sub("sig-probe", {"subscribe", "--from", ep(port), "--expect-node", "sound", "--count", "300",
+                                 "--check-order", "--name", "association", "--timeout", "30"},
+                   dir, "sub");
+  ASSERT_EQ(sub.wait(60s), 0) << sub.out() << sub.err() << play.err();
+  ASSERT_EQ(play.wait(30s), 0) << play.err();
+  EXPECT_EQ(field(sub.out(), "received"), "300");
+  EXPECT_NE(play.err().find("replaying 'sound' events on port " + port_override), std::string::npos) << play.err();
+}
+
 TEST_F(Bag, ConvertsToJsonLinesAndBackWithoutLoss) {
   const auto log = dir / "run.siglog";
   record(log, 100);
