@@ -1,8 +1,10 @@
 #include "sigtrack/node/node_runtime.hpp"
 
 #include <boost/asio/ip/address.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -15,8 +17,11 @@ namespace sigtrack::node {
 namespace asio = boost::asio;
 using std::chrono::milliseconds;
 
+// Both on one strand: their handlers re-arm them on an I/O thread, and shutdown() cancels them
+// through the strand rather than touching them from its own thread at the same time.
 struct NodeRuntime::Timers {
-  explicit Timers(asio::io_context& io) : status(io), signals(io) {}
+  explicit Timers(asio::io_context& io) : strand(asio::make_strand(io)), status(strand), signals(strand) {}
+  asio::strand<asio::io_context::executor_type> strand;
   asio::steady_timer status;
   asio::signal_set signals;
 };
@@ -63,7 +68,7 @@ void NodeRuntime::start() {
     started_ = true;
   }
   executor_.start();
-  arm_status_timer();
+  asio::post(timers_->strand, [this] { arm_status_timer(); });
   if (!is_time_master()) start_clock_sync();
 }
 
@@ -95,17 +100,21 @@ transport::Publisher& NodeRuntime::publisher() {
 }
 
 transport::Subscriber& NodeRuntime::subscribe(const std::string& node, std::vector<v1::MessageType> topics,
-                                              transport::EventHandler handler) {
+                                              transport::EventHandler handler,
+                                              transport::ConnectionHandler on_connection) {
   const auto* ep = settings_.deployment.find(node);
   if (ep == nullptr) throw std::runtime_error("cannot subscribe to '" + node + "': not in the deployment");
-  return subscribe(transport::Endpoint{ep->name, ep->host, ep->port}, std::move(topics), std::move(handler));
+  return subscribe(transport::Endpoint{ep->name, ep->host, ep->port}, std::move(topics), std::move(handler),
+                   std::move(on_connection));
 }
 
 transport::Subscriber& NodeRuntime::subscribe(transport::Endpoint endpoint, std::vector<v1::MessageType> topics,
-                                              transport::EventHandler handler) {
+                                              transport::EventHandler handler,
+                                              transport::ConnectionHandler on_connection) {
   auto sub = std::make_unique<transport::Subscriber>(executor_.context(), options_, std::move(endpoint),
                                                      std::move(topics), *clock_, settings_.logger);
   sub->on_event(std::move(handler));
+  if (on_connection) sub->on_connection(std::move(on_connection));
   sub->start();
   std::lock_guard lock(mu_);
   subscribers_.push_back(std::move(sub));
@@ -210,8 +219,12 @@ v1::NodeStatus NodeRuntime::status() const {
   return s;
 }
 
-void NodeRuntime::arm_status_timer() {
+void NodeRuntime::arm_status_timer() {  // on the timers' strand
   if (settings_.status_interval.count() <= 0) return;
+  {
+    std::lock_guard lock(mu_);
+    if (shut_down_) return;  // shutdown() has cancelled (or is about to cancel) the timer
+  }
   timers_->status.expires_after(settings_.status_interval);
   timers_->status.async_wait([this](boost::system::error_code ec) {
     if (ec) return;
@@ -283,20 +296,29 @@ void NodeRuntime::wait_for_stop() {
 }
 
 void NodeRuntime::shutdown(milliseconds flush_timeout) {
+  transport::Publisher* publisher = nullptr;  // publisher() may run on an I/O thread
   {
     std::lock_guard lock(mu_);
     if (shut_down_) return;
     shut_down_ = true;
+    publisher = publisher_.get();
   }
-  if (publisher_ && !publisher_->wait_until_idle(flush_timeout))
+  if (publisher && !publisher->wait_until_idle(flush_timeout))
     settings_.logger->warn("shutdown: some subscribers did not take all queued events within {} ms",
                            flush_timeout.count());
-  boost::system::error_code ignored;
-  timers_->status.cancel();
-  timers_->signals.cancel(ignored);
-  for (auto& s : subscribers_) s->stop();
+  asio::post(timers_->strand, [this] {
+    boost::system::error_code ignored;
+    timers_->status.cancel();
+    timers_->signals.cancel(ignored);
+  });
+  std::vector<transport::Subscriber*> subscribers;  // subscribe() may run on an I/O thread
+  {
+    std::lock_guard lock(mu_);
+    for (auto& s : subscribers_) subscribers.push_back(s.get());
+  }
+  for (auto* s : subscribers) s->stop();
   if (time_sync_) time_sync_->stop();
-  if (publisher_) publisher_->stop();
+  if (publisher) publisher->stop();
   executor_.stop();
   settings_.logger->flush();
 }

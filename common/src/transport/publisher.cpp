@@ -27,7 +27,7 @@ struct Publisher::State {
   State(asio::io_context& io_in, TransportOptions opt, std::string host, std::uint16_t p,
         clock::Clock& c, std::shared_ptr<spdlog::logger> log)
       : io(io_in), options(std::move(opt)), bind_host(std::move(host)), port(p), clock(c),
-        logger(std::move(log)), acceptor(io_in) {}
+        logger(std::move(log)), acceptor(asio::make_strand(io_in)) {}
 
   asio::io_context& io;
   TransportOptions options;
@@ -35,7 +35,7 @@ struct Publisher::State {
   std::uint16_t port;
   clock::Clock& clock;
   std::shared_ptr<spdlog::logger> logger;
-  tcp::acceptor acceptor;
+  tcp::acceptor acceptor;  // on its own strand: accept handlers and stop()'s close never overlap
   std::atomic<bool> stopped{false};
 
   mutable std::mutex mu;
@@ -102,8 +102,11 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
     }
   }
 
-  void close_from_outside() {
-    asio::post(strand_, [self = shared_from_this()] { self->close(); });
+  // Clean end of a connection: write out what is queued, then send FIN and wait for the peer to
+  // close its side. Closing at once could make the kernel answer unread heartbeats with a reset,
+  // and a reset makes the peer's kernel discard events it has received but not yet read.
+  void stop_gracefully() {
+    asio::post(strand_, [self = shared_from_this()] { self->begin_drain(); });
   }
 
   PeerStats stats() const {
@@ -144,6 +147,14 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
 
   void on_read(boost::system::error_code ec, std::size_t n) {
     if (closed_) return;
+    if (draining_) {  // only waiting for the peer's FIN: discard what it still sends
+      if (ec) {
+        close();
+      } else {
+        do_read();
+      }
+      return;
+    }
     if (ec) {
       if (ec == asio::error::eof || ec == asio::error::connection_reset) {
         if (decoder_.buffered_bytes() > 0) {
@@ -306,7 +317,11 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
       queue_.take(inflight_, 512, 1u << 20);
       if (inflight_.empty()) {
         writing_ = false;
-        if (close_after_write_) asio::post(strand_, [self = shared_from_this()] { self->close(); });
+        if (close_after_write_) {
+          asio::post(strand_, [self = shared_from_this()] { self->close(); });
+        } else if (draining_) {
+          asio::post(strand_, [self = shared_from_this()] { self->finish_sending(); });
+        }
         return;
       }
     }
@@ -342,8 +357,37 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
     });
   }
 
+  void begin_drain() {
+    if (closed_ || draining_) return;
+    draining_ = true;
+    drain_started_ns_ = st_->clock.now_ns();
+    ready_.store(false, std::memory_order_release);  // no new events for this peer
+    bool busy = false;
+    {
+      std::lock_guard lock(qmu_);
+      busy = writing_;
+    }
+    if (!busy) finish_sending();  // else do_write() calls it once the queue is empty
+  }
+
+  void finish_sending() {
+    if (closed_) return;
+    boost::system::error_code ec;
+    socket_.shutdown(tcp::socket::shutdown_send, ec);
+    if (ec) close();
+  }
+
   void on_timer() {
     const auto now = st_->clock.now_ns();
+    if (draining_) {
+      // A peer that never closes its side is cut off after a second.
+      if (now - drain_started_ns_ > clock::kNanosPerSecond) {
+        close();
+        return;
+      }
+      arm_timer();
+      return;
+    }
     const auto ms = [](clock::Nanos d) { return d / clock::kNanosPerMilli; };
     if (phase_ != Phase::kReady) {
       if (now - accepted_ns_ > st_->options.handshake_timeout.count() * clock::kNanosPerMilli) {
@@ -402,6 +446,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
   std::string client_nonce_, server_nonce_;
   std::bitset<64> requested_;
   clock::Nanos accepted_ns_ = 0, last_rx_ns_ = 0, last_tx_ns_ = 0, rx_ns_ = 0;
+  bool draining_ = false;
+  clock::Nanos drain_started_ns_ = 0;
   std::vector<std::shared_ptr<const std::string>> inflight_;
 
   // Published to other threads.
@@ -455,7 +501,10 @@ void Publisher::accept_loop(std::shared_ptr<State> st) {
     } else {
       auto session = std::make_shared<Session>(st, std::move(socket));
       {
+        // Checked under mu: stop() sets `stopped` before it takes the sessions to close, so a
+        // peer accepted while stopping is either closed here or in that list.
         std::lock_guard lock(st->mu);
+        if (st->stopped) return;
         st->sessions.push_back(session);
       }
       session->start();
@@ -467,7 +516,7 @@ void Publisher::accept_loop(std::shared_ptr<State> st) {
 void Publisher::stop() {
   auto st = state_;
   if (st->stopped.exchange(true)) return;
-  asio::post(st->io, [st] {
+  asio::post(st->acceptor.get_executor(), [st] {
     boost::system::error_code ignored;
     st->acceptor.close(ignored);
   });
@@ -476,7 +525,7 @@ void Publisher::stop() {
     std::lock_guard lock(st->mu);
     sessions = st->sessions;
   }
-  for (auto& s : sessions) s->close_from_outside();
+  for (auto& s : sessions) s->stop_gracefully();
 }
 
 std::uint16_t Publisher::port() const { return state_->port; }

@@ -51,6 +51,9 @@ struct Subscriber::State {
   std::atomic<std::int64_t> time_sync_interval_ms{0};
   std::atomic<bool> paused{false};
   std::atomic<bool> stopped{false};
+  // Held while a user handler runs; stop() takes it, so once stop() returns no handler is running
+  // and none will start (handlers check `stopped` under it). Recursive: a handler may call stop().
+  std::recursive_mutex callback_mu;
 
   std::shared_ptr<Connection> current;  // strand only
 
@@ -95,6 +98,8 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
   void resume_reading() {
     if (!closed_ && reading_paused_) {
       reading_paused_ = false;
+      // The silence was ours: do not blame the publisher for the time we did not read.
+      last_rx_ns_ = st_->clock.now_ns();
       do_read();
     }
   }
@@ -229,8 +234,10 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
       st_->backoff = st_->options.reconnect_min;
       st_->logged_unreachable = false;
       ++st_->connects;
-      st_->connected = true;
       st_->logger->info("subscribed to {}", st_->endpoint.describe());
+      std::lock_guard lock(st_->callback_mu);
+      if (st_->stopped) return;
+      st_->connected = true;
       if (st_->on_connection) st_->on_connection(true);
       return;
     }
@@ -238,16 +245,22 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
     switch (frame.type) {
       case v1::HEARTBEAT:
         return;
-      case v1::TIME_SYNC_REPLY:
-        if (st_->on_time_sync) st_->on_time_sync(static_cast<const v1::TimeSyncReply&>(*message), rx_ns);
+      case v1::TIME_SYNC_REPLY: {
+        std::lock_guard lock(st_->callback_mu);
+        if (!st_->stopped && st_->on_time_sync)
+          st_->on_time_sync(static_cast<const v1::TimeSyncReply&>(*message), rx_ns);
         return;
-      default:
+      }
+      default: {
         if (!wire::is_event_type(frame.type)) {
           protocol_error(fmt::format("unexpected {} from a publisher", v1::MessageType_Name(frame.type)));
           return;
         }
+        std::lock_guard lock(st_->callback_mu);
+        if (st_->stopped) return;
         ++st_->received;
         if (st_->on_event) st_->on_event(frame.type, frame.payload, *message);
+      }
     }
   }
 
@@ -316,8 +329,8 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
       if (unreachable) st_->logged_unreachable = true;
     }
     if (was_connected) {
-      st_->connected = false;
-      if (st_->on_connection) st_->on_connection(false);
+      std::lock_guard lock(st_->callback_mu);
+      if (st_->connected.exchange(false) && !st_->stopped && st_->on_connection) st_->on_connection(false);
     }
     Subscriber::schedule_reconnect(st_);
   }
@@ -354,9 +367,20 @@ Subscriber::Subscriber(asio::io_context& io, TransportOptions options, Endpoint 
 
 Subscriber::~Subscriber() { stop(); }
 
-void Subscriber::on_event(EventHandler handler) { state_->on_event = std::move(handler); }
-void Subscriber::on_connection(ConnectionHandler handler) { state_->on_connection = std::move(handler); }
-void Subscriber::on_time_sync(TimeSyncHandler handler) { state_->on_time_sync = std::move(handler); }
+// Under callback_mu: a handler set after start() (NodeRuntime::subscribe starts at once) must
+// not be swapped while the I/O thread reads it.
+void Subscriber::on_event(EventHandler handler) {
+  std::lock_guard lock(state_->callback_mu);
+  state_->on_event = std::move(handler);
+}
+void Subscriber::on_connection(ConnectionHandler handler) {
+  std::lock_guard lock(state_->callback_mu);
+  state_->on_connection = std::move(handler);
+}
+void Subscriber::on_time_sync(TimeSyncHandler handler) {
+  std::lock_guard lock(state_->callback_mu);
+  state_->on_time_sync = std::move(handler);
+}
 void Subscriber::set_time_sync_interval(std::chrono::milliseconds interval) {
   state_->time_sync_interval_ms = interval.count();
 }
@@ -389,11 +413,15 @@ void Subscriber::schedule_reconnect(std::shared_ptr<State> st) {
 void Subscriber::stop() {
   auto st = state_;
   if (st->stopped.exchange(true)) return;
+  {
+    // Waits for a handler that is running; none starts after this (they check `stopped`).
+    std::lock_guard lock(st->callback_mu);
+    if (st->connected.exchange(false) && st->on_connection) st->on_connection(false);
+  }
   asio::post(st->strand, [st] {
     st->retry_timer.cancel();
     if (st->current) st->current->close();
     st->current.reset();
-    if (st->connected.exchange(false) && st->on_connection) st->on_connection(false);
   });
 }
 

@@ -124,7 +124,7 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
   std::vector<double> latency_us;
   latency_us.reserve(1 << 20);
   std::atomic<std::uint64_t> connects{0};
-  transport::Subscriber* sub_ptr = nullptr;
+  std::atomic<transport::Subscriber*> sub_ptr{nullptr};  // set once subscribe() returns
   auto& sub = rt.subscribe(
       transport::Endpoint{o.expect_node, host, port}, topics,
       [&](v1::MessageType, const std::string&, const google::protobuf::Message& m) {
@@ -137,16 +137,16 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
         latency_us.push_back(static_cast<double>(now - h->local_capture_time_ns()) / 1e3);
         if (expected_seq != 0 && h->sequence() != expected_seq) ++gaps;
         expected_seq = h->sequence() + 1;
-        if (o.stall_after > 0 && received == o.stall_after && sub_ptr != nullptr)
-          sub_ptr->set_paused(true);
+        if (auto* s = sub_ptr.load(); o.stall_after > 0 && received == o.stall_after && s != nullptr)
+          s->set_paused(true);
+      },
+      [&](bool up) {
+        if (!up) return;
+        ++connects;
+        std::lock_guard lock(mu);
+        expected_seq = 0;  // a new publisher session starts its own sequence
       });
   sub_ptr = &sub;
-  sub.on_connection([&](bool up) {
-    if (!up) return;
-    ++connects;
-    std::lock_guard lock(mu);
-    expected_seq = 0;  // a new publisher session starts its own sequence
-  });
   const auto deadline = clk.now_ns() + static_cast<clock::Nanos>(o.timeout_s * 1e9);
   clock::Nanos stalled_since = 0;
   int status = 0;

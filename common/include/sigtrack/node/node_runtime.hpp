@@ -63,10 +63,14 @@ class NodeRuntime {
   // The node's publisher, listening on its deployment port (created on first use).
   transport::Publisher& publisher();
   // Subscribes to `topics` of deployment node `node`; the handler runs on an I/O thread.
+  // `on_connection` (optional) is installed before the subscription starts, so no connection
+  // can be missed.
   transport::Subscriber& subscribe(const std::string& node, std::vector<v1::MessageType> topics,
-                                   transport::EventHandler handler);
+                                   transport::EventHandler handler,
+                                   transport::ConnectionHandler on_connection = {});
   transport::Subscriber& subscribe(transport::Endpoint endpoint, std::vector<v1::MessageType> topics,
-                                   transport::EventHandler handler);
+                                   transport::EventHandler handler,
+                                   transport::ConnectionHandler on_connection = {});
 
   // Time in the shared (master) base for a local monotonic time, with its uncertainty.
   clock::MasterStamp master_time(clock::Nanos local_ns) const;

@@ -52,7 +52,8 @@ class Subscriber {
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
 
-  // Set handlers before start().
+  // Set handlers before start(): events that arrive before a handler is set are not delivered
+  // to it. (Setting one later is safe, just late.)
   void on_event(EventHandler handler);
   void on_connection(ConnectionHandler handler);
   void on_time_sync(TimeSyncHandler handler);
@@ -62,6 +63,9 @@ class Subscriber {
   void set_paused(bool paused);
 
   void start();
+  // Once stop() returns, no handler is running and none will run again (it waits for one that
+  // is running, so do not call it while holding a lock that a handler takes). If connected, the
+  // connection handler is told `false` from here. A handler may call stop() itself.
   void stop();
   SubscriberStats stats() const;
 
