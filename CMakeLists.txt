@@ -25,6 +25,7 @@ if(SIGTRACK_BUILD_TESTS)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(sim)
 
 if(SIGTRACK_BUILD_TESTS)
   add_subdirectory(tests)

@@ -18,13 +18,13 @@ set_target_properties(sigtrack_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(sigtrack::proto ALIAS sigtrack_proto)
 
 # One static library per area; each area's folder under src/ says what it builds.
-foreach(area wire clock config transport sources eventlog node)
+foreach(area wire clock config transport sources eventlog node geometry)
   add_subdirectory(src/${area})
 endforeach()
 
 # Everything of common/ in one name for the nodes.
 add_library(sigtrack_common INTERFACE)
-foreach(area wire clock config transport sources eventlog node)
+foreach(area wire clock config transport sources eventlog node geometry)
   if(TARGET sigtrack_${area})
     target_link_libraries(sigtrack_common INTERFACE sigtrack::${area})
   endif()

@@ -9,14 +9,17 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev clang-format
   # algorithms
   libeigen3-dev libfftw3-dev libopencv-dev libopencv-contrib-dev libboost-math-dev
+  libmysofa-dev libsoxr-dev
   # I/O and transport
   libboost-dev libboost-system-dev libasound2-dev alsa-utils libsndfile1-dev libssl-dev
   # serialization, config, command lines, logging
   libprotobuf-dev protobuf-compiler libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real data used by tests (see ../shared/DATA.md)
   opencv-doc
+  asterisk-core-sounds-en-wav asterisk-core-sounds-it-wav
 )
 
 missing=()

@@ -1,2 +1,3 @@
 # Tests mirror the source tree: tests/<module>/<area>/test_<topic>.cpp.
 add_subdirectory(common)
+add_subdirectory(sim)

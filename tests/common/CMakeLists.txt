@@ -1,3 +1,3 @@
-foreach(area wire clock config transport sources eventlog node tools)
+foreach(area wire clock config transport sources eventlog node tools geometry)
   add_subdirectory(${area})
 endforeach()
