@@ -1,0 +1,116 @@
+// sig-scene: renders a scene file into the recordings and ground truth a test or a replay needs.
+//
+//   sig-scene render config/scenes/paper2-two-speakers.yaml --out DIR
+//
+// writes DIR/audio.wav (48 kHz float; left ear, right ear, inner left, inner right),
+// DIR/truth.jsonl (every 10 ms) and DIR/motor.jsonl (the body yaw as motor-state events, the
+// --motor-log of the offline nodes). Camera and stereo video are not rendered yet (issue 3).
+#include <sndfile.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "sigtrack/eventlog/event_log.hpp"
+#include "sigtrack/node/node_main.hpp"
+#include "sigtrack/sim/scene.hpp"
+#include "sigtrack/sim/scene_audio.hpp"
+#include "sigtrack/sim/truth.hpp"
+
+namespace {
+
+using namespace sigtrack;
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string scene;
+  std::string out;
+  int channels = 4;
+};
+
+void write_wav(const fs::path& path, const std::vector<float>& interleaved, int channels,
+               int rate) {
+  SF_INFO info{};
+  info.samplerate = rate;
+  info.channels = channels;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  if (f == nullptr)
+    throw std::runtime_error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
+  const auto frames =
+      static_cast<sf_count_t>(interleaved.size() / static_cast<std::size_t>(channels));
+  const auto written = sf_writef_float(f, interleaved.data(), frames);
+  sf_close(f);
+  if (written != frames) throw std::runtime_error("short write to " + path.string());
+}
+
+void write_motor_log(const fs::path& path, const sim::Scene& scene) {
+  auto writer = eventlog::open_log_writer(path.string());
+  std::uint64_t seq = 0;
+  for (double t = 0.0; t <= scene.duration_s + 1e-9; t += sim::kTruthStep_s) {
+    v1::MotorState m;
+    const auto t_ns = static_cast<clock::Nanos>(std::llround(t * 1e9));
+    m.mutable_header()->set_node("motor");
+    m.mutable_header()->set_sequence(++seq);
+    m.mutable_header()->set_capture_time_ns(t_ns);
+    m.mutable_header()->set_local_capture_time_ns(t_ns);
+    m.set_body_yaw_deg(sim::body_yaw_at(scene, t));
+    m.set_velocity_deg_s((sim::body_yaw_at(scene, t + 0.005) - sim::body_yaw_at(scene, t - 0.005)) /
+                         0.01);
+    m.set_target_yaw_deg(m.body_yaw_deg());
+    m.set_mode(v1::MOTOR_REPLAY);
+    eventlog::write_event(*writer, t_ns, m, "sig-scene");
+  }
+  writer->close();
+}
+
+int run_render(node::NodeContext& ctx, const Options& o) {
+  ctx.check_params();
+  if (o.channels != 2 && o.channels != 4)
+    throw std::invalid_argument("--channels: expected 2 or 4");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto scene = sim::load_scene(o.scene);
+  ctx.log().info("scene {}: {:.1f} s, {} people, head {}", o.scene, scene.duration_s,
+                 scene.people.size(),
+                 scene.robot.head_model == sim::HeadModelKind::kKemar ? "KEMAR" : "sphere");
+  fs::create_directories(o.out);
+  const fs::path out(o.out);
+  const auto truth = sim::compute_truth(scene);
+  sim::write_truth_jsonl(out / "truth.jsonl", truth);
+  write_motor_log(out / "motor.jsonl", scene);
+  ctx.log().info("wrote {} truth frames and the body-yaw log", truth.size());
+  const auto hrirs = sim::make_hrir_set(scene);
+  const auto audio = sim::render_scene_audio(scene, *hrirs);
+  write_wav(out / "audio.wav", audio.interleaved(o.channels), o.channels, audio.sample_rate_hz);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ctx.log().info("rendered {:.1f} s of {}-channel audio in {:.2f} s ({:.1f}x real time)",
+                 scene.duration_s, o.channels, secs, scene.duration_s / secs);
+  std::cout << "out=" << out.string() << " duration_s=" << scene.duration_s
+            << " truth_frames=" << truth.size() << " render_s=" << secs << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App* render = nullptr;
+  node::NodeProgram program;
+  program.program = "sig-scene";
+  program.node = "scene";
+  program.summary =
+      "sig-scene: render a simulated scene into audio, ground truth and a body-yaw log";
+  program.config_required = false;
+  program.add_options = [&](CLI::App& app) {
+    app.require_subcommand(1);
+    render = app.add_subcommand("render", "Render a scene file into a folder");
+    render->add_option("scene", o.scene, "Scene file (config/scenes/*.yaml)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    render->add_option("--out,-o", o.out, "Output folder")->required();
+    render->add_option("--channels", o.channels, "2 (ears) or 4 (ears + inner body mics)")
+        ->capture_default_str();
+  };
+  program.run = [&](node::NodeContext& ctx) { return run_render(ctx, o); };
+  return node::run_node_main(argc, argv, program);
+}
