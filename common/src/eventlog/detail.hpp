@@ -67,6 +67,38 @@ class Input {
   std::unique_ptr<google::protobuf::io::ZeroCopyInputStream> stream_;
 };
 
+// What every writer shares: the buffered file, the record count, and the check that a record is
+// one a reader will accept (readers stop at the first bad record, so one would hide the rest).
+class WriterBase : public EventLogWriter {
+ public:
+  WriterBase(std::string path, LogFormat format, const LogOptions& options)
+      : file_(std::move(path), options.write_buffer_bytes), format_(format) {}
+  void flush() final { file_.flush(); }
+  void close() final { file_.close(); }
+  std::uint64_t records_written() const final { return records_; }
+  const std::string& path() const final { return file_.path(); }
+  LogFormat format() const final { return format_; }
+
+ protected:
+  // Throws if the file is closed or failed, or the record is not valid.
+  void check_writable(const EventRecord& record) {
+    file_.buffer();
+    if (auto why = invalid_reason(record))
+      throw std::invalid_argument("cannot log to '" + file_.path() + "': " + *why);
+  }
+  // Call after appending one whole record to file_.buffer().
+  void appended() {
+    ++records_;
+    file_.record_appended();
+  }
+
+  OutputFile file_;
+
+ private:
+  std::uint64_t records_ = 0;
+  LogFormat format_;
+};
+
 class ReaderBase : public EventLogReader {
  public:
   ReaderBase(std::unique_ptr<Input> input, std::string path, LogFormat format,

@@ -11,16 +11,14 @@
 namespace sigtrack::eventlog::detail {
 namespace {
 
-class JsonlWriter final : public EventLogWriter {
+class JsonlWriter final : public WriterBase {
  public:
   JsonlWriter(std::string path, const LogOptions& options)
-      : file_(std::move(path), options.write_buffer_bytes),
+      : WriterBase(std::move(path), LogFormat::kJsonl, options),
         max_line_bytes_(options.max_json_line_bytes) {}
 
   void write(const EventRecord& record) override {
-    file_.buffer();  // throws if closed or failed
-    if (auto why = invalid_reason(record))
-      throw std::invalid_argument("cannot log to '" + file_.path() + "': " + *why);
+    check_writable(record);
     const std::string line = to_json_line(record);
     if (line.size() > max_line_bytes_)
       throw std::invalid_argument(
@@ -29,20 +27,11 @@ class JsonlWriter final : public EventLogWriter {
     std::string& buffer = file_.buffer();
     buffer += line;
     buffer += '\n';
-    ++records_;
-    file_.record_appended();
+    appended();
   }
 
-  void flush() override { file_.flush(); }
-  void close() override { file_.close(); }
-  std::uint64_t records_written() const override { return records_; }
-  const std::string& path() const override { return file_.path(); }
-  LogFormat format() const override { return LogFormat::kJsonl; }
-
  private:
-  OutputFile file_;
   std::size_t max_line_bytes_;
-  std::uint64_t records_ = 0;
 };
 
 class JsonlReader final : public ReaderBase {

@@ -29,19 +29,17 @@ std::string escaped(std::string_view bytes) {
   return out + "\"";
 }
 
-class SiglogWriter final : public EventLogWriter {
+class SiglogWriter final : public WriterBase {
  public:
   SiglogWriter(std::string path, const LogOptions& options)
-      : file_(std::move(path), options.write_buffer_bytes),
+      : WriterBase(std::move(path), LogFormat::kSiglog, options),
         max_record_bytes_(options.max_record_bytes) {
     file_.buffer().append(kSiglogHeader.data(), kSiglogHeader.size());
     file_.flush();  // a recorder killed before its first flush still leaves a valid (empty) log
   }
 
   void write(const EventRecord& record) override {
-    file_.buffer();  // throws if closed or failed
-    if (auto why = invalid_reason(record))
-      throw std::invalid_argument("cannot log to '" + file_.path() + "': " + *why);
+    check_writable(record);
     v1::LogRecord out;
     out.set_arrival_time_ns(record.arrival_time_ns);
     out.set_type(record.type);
@@ -64,20 +62,11 @@ class SiglogWriter final : public EventLogWriter {
       buffer.resize(before);
       throw std::runtime_error("cannot serialize a record for '" + file_.path() + "'");
     }
-    ++records_;
-    file_.record_appended();
+    appended();
   }
 
-  void flush() override { file_.flush(); }
-  void close() override { file_.close(); }
-  std::uint64_t records_written() const override { return records_; }
-  const std::string& path() const override { return file_.path(); }
-  LogFormat format() const override { return LogFormat::kSiglog; }
-
  private:
-  OutputFile file_;
   std::size_t max_record_bytes_;
-  std::uint64_t records_ = 0;
 };
 
 class SiglogReader final : public ReaderBase {
