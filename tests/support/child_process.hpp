@@ -2,6 +2,7 @@
 // Runs one of our executables as a real child process for multi-process tests: stdout and stderr
 // go to files, waits have deadlines, and a test can kill it (SIGTERM or SIGKILL).
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -11,7 +12,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -27,7 +27,8 @@ namespace sigtrack::testing {
 
 inline std::filesystem::path bin_dir() {
   const char* dir = std::getenv("SIGTRACK_BIN_DIR");
-  if (dir == nullptr) throw std::runtime_error("SIGTRACK_BIN_DIR is not set (run the tests through ctest)");
+  if (dir == nullptr)
+    throw std::runtime_error("SIGTRACK_BIN_DIR is not set (run the tests through ctest)");
   return dir;
 }
 
@@ -47,8 +48,8 @@ inline std::string read_file(const std::filesystem::path& p) {
 
 class ChildProcess {
  public:
-  ChildProcess(const std::string& program, std::vector<std::string> args, const std::filesystem::path& dir,
-               const std::string& tag)
+  ChildProcess(const std::string& program, std::vector<std::string> args,
+               const std::filesystem::path& dir, const std::string& tag)
       : out_(dir / (tag + ".out")), err_(dir / (tag + ".err")) {
     std::vector<std::string> argv_s{(bin_dir() / program).string()};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -117,4 +118,3 @@ inline std::optional<std::string> field(const std::string& text, const std::stri
 }
 
 }  // namespace sigtrack::testing
-

@@ -12,16 +12,19 @@
 namespace sigtrack::node {
 
 std::filesystem::path default_config_dir() {
-  if (const char* env = std::getenv("SIGTRACK_CONFIG_DIR"); env != nullptr && *env != '\0') return env;
+  if (const char* env = std::getenv("SIGTRACK_CONFIG_DIR"); env != nullptr && *env != '\0')
+    return env;
   return SIGTRACK_SOURCE_CONFIG_DIR;
 }
 
-std::shared_ptr<spdlog::logger> make_node_logger(const std::string& name, const std::string& level) {
+std::shared_ptr<spdlog::logger> make_node_logger(const std::string& name,
+                                                 const std::string& level) {
   const auto lvl = spdlog::level::from_str(level);
   // from_str maps anything unknown to "off": refuse that unless "off" was asked for.
   if (lvl == spdlog::level::off && level != "off")
-    throw std::invalid_argument("--log-level: expected trace, debug, info, warn, error, critical or off, got '" +
-                                level + "'");
+    throw std::invalid_argument(
+        "--log-level: expected trace, debug, info, warn, error, critical or off, got '" + level +
+        "'");
   auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   auto logger = std::make_shared<spdlog::logger>(name, sink);
   logger->set_pattern("%Y-%m-%d %H:%M:%S.%e [%n] %^%l%$ %v");
@@ -42,8 +45,8 @@ std::pair<std::string, std::uint16_t> parse_host_port(const std::string& text) {
   return {text.substr(0, colon), static_cast<std::uint16_t>(port)};
 }
 
-NodeContext::NodeContext(std::string program, CommonOptions common, std::vector<config::Override> overrides,
-                         bool config_required)
+NodeContext::NodeContext(std::string program, CommonOptions common,
+                         std::vector<config::Override> overrides, bool config_required)
     : program_(std::move(program)), common_(std::move(common)) {
   for (auto& o : overrides) {
     if (o.key.rfind("deployment.", 0) == 0)
@@ -99,20 +102,24 @@ int run_node_main(int argc, char** argv, const NodeProgram& program) {
   app.allow_extras();  // --some.key value overrides
   app.fallthrough();   // common flags may follow a subcommand
   app.set_help_flag("-h,--help", "Print this help and exit");
-  app.footer("Any parameter can be overridden: --section.key VALUE (deployment: --deployment.section.key VALUE).\n"
-             "Config directory: $SIGTRACK_CONFIG_DIR, default " + default_config_dir().string());
+  app.footer(
+      "Any parameter can be overridden: --section.key VALUE (deployment: --deployment.section.key "
+      "VALUE).\n"
+      "Config directory: $SIGTRACK_CONFIG_DIR, default " +
+      default_config_dir().string());
   CommonOptions common;
   common.name = program.node;
   const auto dir = default_config_dir();
   common.config_path = (dir / (program.node + ".yaml")).string();
   common.deployment_path = (dir / "deployment.yaml").string();
   app.add_option("--config", common.config_path, "Parameter file")->capture_default_str();
-  auto* deployment_opt =
-      app.add_option("--deployment", common.deployment_path, "Deployment file (nodes, hosts, ports, key)")
-          ->capture_default_str();
+  auto* deployment_opt = app.add_option("--deployment", common.deployment_path,
+                                        "Deployment file (nodes, hosts, ports, key)")
+                             ->capture_default_str();
   app.add_option("--log-level", common.log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str();
-  auto* name_opt = app.add_option("--name", common.name, "This instance's node name")->capture_default_str();
+  auto* name_opt =
+      app.add_option("--name", common.name, "This instance's node name")->capture_default_str();
   app.add_option("--listen", common.listen, "HOST:PORT to publish on instead of the deployment's");
   if (program.add_options) program.add_options(app);
   try {

@@ -1,5 +1,7 @@
 #include "sigtrack/node/node_runtime.hpp"
 
+#include <unistd.h>
+
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -8,7 +10,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
-#include <unistd.h>
 
 #include "sigtrack/wire/messages.hpp"
 
@@ -20,7 +21,8 @@ using std::chrono::milliseconds;
 // Both on one strand: their handlers re-arm them on an I/O thread, and shutdown() cancels them
 // through the strand rather than touching them from its own thread at the same time.
 struct NodeRuntime::Timers {
-  explicit Timers(asio::io_context& io) : strand(asio::make_strand(io)), status(strand), signals(strand) {}
+  explicit Timers(asio::io_context& io)
+      : strand(asio::make_strand(io)), status(strand), signals(strand) {}
   asio::strand<asio::io_context::executor_type> strand;
   asio::steady_timer status;
   asio::signal_set signals;
@@ -99,20 +101,24 @@ transport::Publisher& NodeRuntime::publisher() {
   return *publisher_;
 }
 
-transport::Subscriber& NodeRuntime::subscribe(const std::string& node, std::vector<v1::MessageType> topics,
+transport::Subscriber& NodeRuntime::subscribe(const std::string& node,
+                                              std::vector<v1::MessageType> topics,
                                               transport::EventHandler handler,
                                               transport::ConnectionHandler on_connection) {
   const auto* ep = settings_.deployment.find(node);
-  if (ep == nullptr) throw std::runtime_error("cannot subscribe to '" + node + "': not in the deployment");
-  return subscribe(transport::Endpoint{ep->name, ep->host, ep->port}, std::move(topics), std::move(handler),
-                   std::move(on_connection));
+  if (ep == nullptr)
+    throw std::runtime_error("cannot subscribe to '" + node + "': not in the deployment");
+  return subscribe(transport::Endpoint{ep->name, ep->host, ep->port}, std::move(topics),
+                   std::move(handler), std::move(on_connection));
 }
 
-transport::Subscriber& NodeRuntime::subscribe(transport::Endpoint endpoint, std::vector<v1::MessageType> topics,
+transport::Subscriber& NodeRuntime::subscribe(transport::Endpoint endpoint,
+                                              std::vector<v1::MessageType> topics,
                                               transport::EventHandler handler,
                                               transport::ConnectionHandler on_connection) {
-  auto sub = std::make_unique<transport::Subscriber>(executor_.context(), options_, std::move(endpoint),
-                                                     std::move(topics), *clock_, settings_.logger);
+  auto sub =
+      std::make_unique<transport::Subscriber>(executor_.context(), options_, std::move(endpoint),
+                                              std::move(topics), *clock_, settings_.logger);
   sub->on_event(std::move(handler));
   if (on_connection) sub->on_connection(std::move(on_connection));
   sub->start();
@@ -130,9 +136,10 @@ void NodeRuntime::start_clock_sync() {
   clock::ClockSyncSchedule schedule;
   const auto synced_interval = milliseconds(settings_.deployment.clock_sync.interval_ms);
   const auto fast_interval = milliseconds(schedule.interval_ns(false) / clock::kNanosPerMilli);
-  time_sync_->on_time_sync([this, synced_interval, fast_interval](const v1::TimeSyncReply& r, clock::Nanos t4) {
-    const auto verdict = estimator_->add_sample(
-        clock::make_sample(r.t1_ns(), r.t2_ns(), r.t3_ns(), t4));
+  time_sync_->on_time_sync([this, synced_interval, fast_interval](const v1::TimeSyncReply& r,
+                                                                  clock::Nanos t4) {
+    const auto verdict =
+        estimator_->add_sample(clock::make_sample(r.t1_ns(), r.t2_ns(), r.t3_ns(), t4));
     if (verdict == clock::SampleVerdict::kMasterStep)
       settings_.logger->warn("time master's clock stepped by {:.1f} ms; clock sync restarted",
                              estimator_->stats().last_step_ms);
@@ -146,9 +153,10 @@ void NodeRuntime::start_clock_sync() {
     if (changed) {
       const auto est = estimator_->estimate();
       if (synced)
-        settings_.logger->info("clock synced to master '{}': offset {:.3f} ms, drift {:.1f} ppm, ±{:.3f} ms",
-                               settings_.deployment.time_master, est.offset_ns / 1e6, est.drift_ppm,
-                               est.uncertainty_ms);
+        settings_.logger->info(
+            "clock synced to master '{}': offset {:.3f} ms, drift {:.1f} ppm, ±{:.3f} ms",
+            settings_.deployment.time_master, est.offset_ns / 1e6, est.drift_ppm,
+            est.uncertainty_ms);
       else
         settings_.logger->warn("clock sync to master '{}' lost", settings_.deployment.time_master);
       // Exchange often until synced, then at the configured pace.
@@ -241,12 +249,14 @@ void NodeRuntime::publish_status() {
   }
   const auto published = s.events_published();
   const double secs = static_cast<double>(settings_.status_interval.count()) / 1000.0;
-  settings_.logger->info("status: {} peers, published {} ({:.0f}/s), dropped {}, cycle {:.1f} ms, clock {}",
-                         s.peers_size(), published, static_cast<double>(published - last_published_) / secs,
-                         s.events_dropped(), s.cycle_time_ms(),
-                         is_time_master() ? std::string("master")
-                         : s.clock_synced() ? fmt::format("{:+.3f} ms ±{:.3f}", s.clock_offset_ms(), s.clock_uncertainty_ms())
-                                            : std::string("not synced"));
+  settings_.logger->info(
+      "status: {} peers, published {} ({:.0f}/s), dropped {}, cycle {:.1f} ms, clock {}",
+      s.peers_size(), published, static_cast<double>(published - last_published_) / secs,
+      s.events_dropped(), s.cycle_time_ms(),
+      is_time_master() ? std::string("master")
+      : s.clock_synced()
+          ? fmt::format("{:+.3f} ms ±{:.3f}", s.clock_offset_ms(), s.clock_uncertainty_ms())
+          : std::string("not synced"));
   last_published_ = published;
   bool have_publisher = false;
   {
@@ -261,7 +271,8 @@ void NodeRuntime::install_signal_handlers() {
   timers_->signals.add(SIGTERM);
   timers_->signals.async_wait([this](boost::system::error_code ec, int signo) {
     if (ec) return;
-    settings_.logger->info("{} received: stopping (a second signal exits at once)", strsignal(signo));
+    settings_.logger->info("{} received: stopping (a second signal exits at once)",
+                           strsignal(signo));
     request_stop();
     timers_->signals.async_wait([this](boost::system::error_code ec2, int) {
       if (ec2) return;

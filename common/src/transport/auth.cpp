@@ -15,7 +15,8 @@ std::string framed(std::string_view tag, std::initializer_list<std::string_view>
   std::string out(tag);
   for (auto p : parts) {
     const auto n = static_cast<std::uint32_t>(p.size());
-    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<char>((n >> shift) & 0xff));
+    for (int shift = 24; shift >= 0; shift -= 8)
+      out.push_back(static_cast<char>((n >> shift) & 0xff));
     out.append(p);
   }
   return out;
@@ -25,7 +26,8 @@ std::string framed(std::string_view tag, std::initializer_list<std::string_view>
 
 std::string random_nonce() {
   std::string nonce(kNonceBytes, '\0');
-  if (RAND_bytes(reinterpret_cast<unsigned char*>(nonce.data()), static_cast<int>(nonce.size())) != 1)
+  if (RAND_bytes(reinterpret_cast<unsigned char*>(nonce.data()), static_cast<int>(nonce.size())) !=
+      1)
     throw std::runtime_error("OpenSSL RAND_bytes failed: no entropy for an authentication nonce");
   return nonce;
 }

@@ -1,15 +1,15 @@
 #include "sigtrack/transport/publisher.hpp"
 
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bitset>
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/asio/write.hpp>
-#include <algorithm>
-#include <array>
-#include <atomic>
-#include <bitset>
 #include <deque>
 #include <thread>
 
@@ -26,8 +26,13 @@ using asio::ip::tcp;
 struct Publisher::State {
   State(asio::io_context& io_in, TransportOptions opt, std::string host, std::uint16_t p,
         clock::Clock& c, std::shared_ptr<spdlog::logger> log)
-      : io(io_in), options(std::move(opt)), bind_host(std::move(host)), port(p), clock(c),
-        logger(std::move(log)), acceptor(asio::make_strand(io_in)) {}
+      : io(io_in),
+        options(std::move(opt)),
+        bind_host(std::move(host)),
+        port(p),
+        clock(c),
+        logger(std::move(log)),
+        acceptor(asio::make_strand(io_in)) {}
 
   asio::io_context& io;
   TransportOptions options;
@@ -59,7 +64,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
         queue_(st_->options.max_queue_frames, st_->options.max_queue_bytes) {
     boost::system::error_code ec;
     const auto remote = socket_.remote_endpoint(ec);
-    address_ = ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
+    address_ =
+        ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
     socket_.set_option(tcp::no_delay(true), ec);
   }
 
@@ -73,7 +79,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
   }
 
   bool wants(v1::MessageType type) const {
-    return ready_.load(std::memory_order_acquire) && static_cast<std::size_t>(type) < topics_.size() &&
+    return ready_.load(std::memory_order_acquire) &&
+           static_cast<std::size_t>(type) < topics_.size() &&
            topics_.test(static_cast<std::size_t>(type));
   }
 
@@ -96,9 +103,11 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
     if (dropped_now > 0) {
       st_->dropped += dropped_now;
       if (st_->drop_log.should_log())
-        st_->logger->warn("subscriber '{}' at {} is not keeping up: {} frames dropped so far (queue limit {} frames / {} bytes)",
-                          peer_node_, address_, dropped_total, st_->options.max_queue_frames,
-                          st_->options.max_queue_bytes);
+        st_->logger->warn(
+            "subscriber '{}' at {} is not keeping up: {} frames dropped so far (queue limit {} "
+            "frames / {} bytes)",
+            peer_node_, address_, dropped_total, st_->options.max_queue_frames,
+            st_->options.max_queue_bytes);
     }
   }
 
@@ -132,7 +141,6 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
   }
 
  private:
-
   void send(v1::MessageType type, const google::protobuf::Message& message) {
     enqueue(type, std::make_shared<const std::string>(wire::encode_frame(type, message)));
   }
@@ -140,9 +148,10 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
   void do_read() {
     socket_.async_read_some(
         asio::buffer(read_buf_),
-        asio::bind_executor(strand_, [self = shared_from_this()](boost::system::error_code ec, std::size_t n) {
-          self->on_read(ec, n);
-        }));
+        asio::bind_executor(
+            strand_, [self = shared_from_this()](boost::system::error_code ec, std::size_t n) {
+              self->on_read(ec, n);
+            }));
   }
 
   void on_read(boost::system::error_code ec, std::size_t n) {
@@ -164,7 +173,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
         }
         st_->logger->info("subscriber '{}' at {} disconnected", peer_node_, address_);
       } else if (ec != asio::error::operation_aborted) {
-        st_->logger->warn("read from subscriber '{}' at {} failed: {}", peer_node_, address_, ec.message());
+        st_->logger->warn("read from subscriber '{}' at {} failed: {}", peer_node_, address_,
+                          ec.message());
       }
       close();
       return;
@@ -242,12 +252,14 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
       return;
     }
     const auto& allowed = st_->options.allowed_peers;
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), hello.node()) == allowed.end()) {
+    if (!allowed.empty() &&
+        std::find(allowed.begin(), allowed.end(), hello.node()) == allowed.end()) {
       refuse(fmt::format("unknown node '{}' (not in this node's deployment)", hello.node()));
       return;
     }
     if (hello.client_nonce().size() != kNonceBytes) {
-      fail(fmt::format("hello nonce of {} bytes, expected {}", hello.client_nonce().size(), kNonceBytes));
+      fail(fmt::format("hello nonce of {} bytes, expected {}", hello.client_nonce().size(),
+                       kNonceBytes));
       return;
     }
     for (int t : hello.topics()) {
@@ -303,8 +315,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
 
   void fail(const std::string& what) {
     ++st_->protocol_errors;
-    st_->logger->warn("protocol error from peer '{}' at {}: {}; dropping the connection", peer_node_,
-                      address_, what);
+    st_->logger->warn("protocol error from peer '{}' at {}: {}; dropping the connection",
+                      peer_node_, address_, what);
     close();
   }
 
@@ -328,7 +340,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
     buffers.reserve(inflight_.size());
     for (const auto& f : inflight_) buffers.emplace_back(asio::buffer(*f));
     asio::async_write(socket_, buffers,
-                      asio::bind_executor(strand_, [self = shared_from_this()](boost::system::error_code ec, std::size_t) {
+                      asio::bind_executor(strand_, [self = shared_from_this()](
+                                                       boost::system::error_code ec, std::size_t) {
                         self->on_write(ec);
                       }));
   }
@@ -336,7 +349,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
   void on_write(boost::system::error_code ec) {
     if (ec) {
       if (!closed_ && ec != asio::error::operation_aborted)
-        st_->logger->warn("write to subscriber '{}' at {} failed: {}", peer_node_, address_, ec.message());
+        st_->logger->warn("write to subscriber '{}' at {} failed: {}", peer_node_, address_,
+                          ec.message());
       close();
       return;
     }
@@ -398,12 +412,13 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
       }
     } else {
       if (now - last_rx_ns_ > st_->options.heartbeat_timeout.count() * clock::kNanosPerMilli) {
-        st_->logger->warn("subscriber '{}' at {} silent for {} ms; dropping it", peer_node_, address_,
-                          ms(now - last_rx_ns_));
+        st_->logger->warn("subscriber '{}' at {} silent for {} ms; dropping it", peer_node_,
+                          address_, ms(now - last_rx_ns_));
         close();
         return;
       }
-      if (now - last_tx_ns_ >= st_->options.heartbeat_interval.count() * clock::kNanosPerMilli && idle()) {
+      if (now - last_tx_ns_ >= st_->options.heartbeat_interval.count() * clock::kNanosPerMilli &&
+          idle()) {
         v1::Heartbeat hb;
         hb.set_local_time_ns(now);
         send(v1::HEARTBEAT, hb);
@@ -465,7 +480,8 @@ class Publisher::Session : public std::enable_shared_from_this<Session> {
 };
 
 Publisher::Publisher(asio::io_context& io, TransportOptions options, std::string bind_host,
-                     std::uint16_t port, clock::Clock& clock, std::shared_ptr<spdlog::logger> logger)
+                     std::uint16_t port, clock::Clock& clock,
+                     std::shared_ptr<spdlog::logger> logger)
     : state_(std::make_shared<State>(io, std::move(options), std::move(bind_host), port, clock,
                                      std::move(logger))) {
   if (state_->options.key.empty())
@@ -478,7 +494,9 @@ void Publisher::start() {
   auto& st = *state_;
   boost::system::error_code ec;
   const auto address = asio::ip::make_address(st.bind_host, ec);
-  if (ec) throw std::runtime_error("publisher '" + st.options.node_name + "': bad bind address '" + st.bind_host + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("publisher '" + st.options.node_name + "': bad bind address '" +
+                             st.bind_host + "': " + ec.message());
   const tcp::endpoint endpoint(address, st.port);
   st.acceptor.open(endpoint.protocol(), ec);
   if (!ec) st.acceptor.set_option(tcp::acceptor::reuse_address(true), ec);
@@ -486,31 +504,34 @@ void Publisher::start() {
   if (!ec) st.acceptor.listen(asio::socket_base::max_listen_connections, ec);
   if (ec)
     throw std::runtime_error(fmt::format("publisher '{}': cannot listen on {}:{}: {}",
-                                         st.options.node_name, st.bind_host, st.port, ec.message()));
+                                         st.options.node_name, st.bind_host, st.port,
+                                         ec.message()));
   st.port = st.acceptor.local_endpoint().port();
   st.logger->info("publishing on {}:{}", st.bind_host, st.port);
   accept_loop(state_);
 }
 
 void Publisher::accept_loop(std::shared_ptr<State> st) {
-  st->acceptor.async_accept(asio::make_strand(st->io), [st](boost::system::error_code ec, tcp::socket socket) {
-    if (ec) {
-      if (ec != asio::error::operation_aborted && !st->stopped)
-        st->logger->warn("accept failed: {}", ec.message());
-      if (st->stopped || ec == asio::error::operation_aborted) return;
-    } else {
-      auto session = std::make_shared<Session>(st, std::move(socket));
-      {
-        // Checked under mu: stop() sets `stopped` before it takes the sessions to close, so a
-        // peer accepted while stopping is either closed here or in that list.
-        std::lock_guard lock(st->mu);
-        if (st->stopped) return;
-        st->sessions.push_back(session);
-      }
-      session->start();
-    }
-    if (!st->stopped) accept_loop(st);
-  });
+  st->acceptor.async_accept(asio::make_strand(st->io),
+                            [st](boost::system::error_code ec, tcp::socket socket) {
+                              if (ec) {
+                                if (ec != asio::error::operation_aborted && !st->stopped)
+                                  st->logger->warn("accept failed: {}", ec.message());
+                                if (st->stopped || ec == asio::error::operation_aborted) return;
+                              } else {
+                                auto session = std::make_shared<Session>(st, std::move(socket));
+                                {
+                                  // Checked under mu: stop() sets `stopped` before it takes the
+                                  // sessions to close, so a peer accepted while stopping is either
+                                  // closed here or in that list.
+                                  std::lock_guard lock(st->mu);
+                                  if (st->stopped) return;
+                                  st->sessions.push_back(session);
+                                }
+                                session->start();
+                              }
+                              if (!st->stopped) accept_loop(st);
+                            });
 }
 
 void Publisher::stop() {
@@ -540,7 +561,8 @@ bool Publisher::wait_until_idle(std::chrono::milliseconds timeout) {
     }
     if (idle) return true;
     if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // polling a drain, bounded by timeout
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(2));  // polling a drain, bounded by timeout
   }
 }
 

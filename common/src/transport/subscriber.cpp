@@ -1,5 +1,7 @@
 #include "sigtrack/transport/subscriber.hpp"
 
+#include <array>
+#include <atomic>
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -7,8 +9,6 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/asio/write.hpp>
-#include <array>
-#include <atomic>
 #include <deque>
 #include <mutex>
 #include <random>
@@ -30,8 +30,14 @@ std::string Endpoint::describe() const {
 struct Subscriber::State {
   State(asio::io_context& io_in, TransportOptions opt, Endpoint ep, std::vector<v1::MessageType> t,
         clock::Clock& c, std::shared_ptr<spdlog::logger> log)
-      : io(io_in), strand(asio::make_strand(io_in)), options(std::move(opt)), endpoint(std::move(ep)),
-        topics(std::move(t)), clock(c), logger(std::move(log)), retry_timer(strand),
+      : io(io_in),
+        strand(asio::make_strand(io_in)),
+        options(std::move(opt)),
+        endpoint(std::move(ep)),
+        topics(std::move(t)),
+        clock(c),
+        logger(std::move(log)),
+        retry_timer(strand),
         backoff(options.reconnect_min) {}
 
   asio::io_context& io;
@@ -65,13 +71,17 @@ struct Subscriber::State {
 class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
  public:
   explicit Connection(std::shared_ptr<State> st)
-      : st_(std::move(st)), socket_(st_->strand), timer_(st_->strand), resolver_(st_->strand),
+      : st_(std::move(st)),
+        socket_(st_->strand),
+        timer_(st_->strand),
+        resolver_(st_->strand),
         decoder_(st_->options.max_frame_bytes) {}
 
   void start() {
     resolver_.async_resolve(
         st_->endpoint.host, std::to_string(st_->endpoint.port),
-        [self = shared_from_this()](boost::system::error_code ec, tcp::resolver::results_type results) {
+        [self = shared_from_this()](boost::system::error_code ec,
+                                    tcp::resolver::results_type results) {
           if (ec) {
             self->lost(fmt::format("cannot resolve host: {}", ec.message()), true);
             return;
@@ -147,9 +157,9 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
       reading_paused_ = true;  // the timer resumes us when unpaused
       return;
     }
-    socket_.async_read_some(asio::buffer(buf_), [self = shared_from_this()](boost::system::error_code ec, std::size_t n) {
-      self->on_read(ec, n);
-    });
+    socket_.async_read_some(asio::buffer(buf_),
+                            [self = shared_from_this()](boost::system::error_code ec,
+                                                        std::size_t n) { self->on_read(ec, n); });
   }
 
   void on_read(boost::system::error_code ec, std::size_t n) {
@@ -188,7 +198,8 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
   void handle(const wire::Frame& frame, clock::Nanos rx_ns) {
     auto* message = parsed(frame.type, frame.payload);
     if (message == nullptr) {
-      protocol_error(fmt::format("payload of a {} frame does not parse", v1::MessageType_Name(frame.type)));
+      protocol_error(
+          fmt::format("payload of a {} frame does not parse", v1::MessageType_Name(frame.type)));
       return;
     }
     if (phase_ == Phase::kAwaitChallenge) {
@@ -197,32 +208,36 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
         return;
       }
       if (frame.type != v1::AUTH_CHALLENGE) {
-        protocol_error(fmt::format("expected a challenge, got {}", v1::MessageType_Name(frame.type)));
+        protocol_error(
+            fmt::format("expected a challenge, got {}", v1::MessageType_Name(frame.type)));
         return;
       }
       const auto& ch = static_cast<const v1::AuthChallenge&>(*message);
       if (!st_->endpoint.node.empty() && ch.node() != st_->endpoint.node) {
         ++st_->auth_failures;
-        lost(fmt::format("publisher says it is '{}', the deployment expects '{}'; refusing it", ch.node(),
-                         st_->endpoint.node),
+        lost(fmt::format("publisher says it is '{}', the deployment expects '{}'; refusing it",
+                         ch.node(), st_->endpoint.node),
              false, true);
         return;
       }
-      const auto expected = server_mac(st_->options.key, client_nonce_, ch.server_nonce(), ch.node());
+      const auto expected =
+          server_mac(st_->options.key, client_nonce_, ch.server_nonce(), ch.node());
       if (!macs_equal(expected, ch.server_mac())) {
         ++st_->auth_failures;
         lost("publisher failed authentication (wrong key); refusing it", false, true);
         return;
       }
       v1::AuthResponse response;
-      response.set_client_mac(client_mac(st_->options.key, ch.server_nonce(), client_nonce_, st_->options.node_name));
+      response.set_client_mac(
+          client_mac(st_->options.key, ch.server_nonce(), client_nonce_, st_->options.node_name));
       send(v1::AUTH_RESPONSE, response);
       phase_ = Phase::kAwaitResult;
       return;
     }
     if (phase_ == Phase::kAwaitResult) {
       if (frame.type != v1::AUTH_RESULT) {
-        protocol_error(fmt::format("expected an auth result, got {}", v1::MessageType_Name(frame.type)));
+        protocol_error(
+            fmt::format("expected an auth result, got {}", v1::MessageType_Name(frame.type)));
         return;
       }
       const auto& result = static_cast<const v1::AuthResult&>(*message);
@@ -253,7 +268,8 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
       }
       default: {
         if (!wire::is_event_type(frame.type)) {
-          protocol_error(fmt::format("unexpected {} from a publisher", v1::MessageType_Name(frame.type)));
+          protocol_error(
+              fmt::format("unexpected {} from a publisher", v1::MessageType_Name(frame.type)));
           return;
         }
         std::lock_guard lock(st_->callback_mu);
@@ -330,7 +346,8 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
     }
     if (was_connected) {
       std::lock_guard lock(st_->callback_mu);
-      if (st_->connected.exchange(false) && !st_->stopped && st_->on_connection) st_->on_connection(false);
+      if (st_->connected.exchange(false) && !st_->stopped && st_->on_connection)
+        st_->on_connection(false);
     }
     Subscriber::schedule_reconnect(st_);
   }
@@ -362,7 +379,8 @@ Subscriber::Subscriber(asio::io_context& io, TransportOptions options, Endpoint 
     throw std::invalid_argument("subscriber '" + state_->options.node_name + "': empty shared key");
   for (auto t : state_->topics)
     if (!wire::is_event_type(t))
-      throw std::invalid_argument(fmt::format("cannot subscribe to {}: not an event type", static_cast<int>(t)));
+      throw std::invalid_argument(
+          fmt::format("cannot subscribe to {}: not an event type", static_cast<int>(t)));
 }
 
 Subscriber::~Subscriber() { stop(); }

@@ -1,7 +1,6 @@
 // The node runtime over real loopback TCP: clock sync with the master under a skewed, drifting
 // clock; event stamping; the periodic status message.
 #include <gtest/gtest.h>
-
 #include <spdlog/sinks/null_sink.h>
 
 #include "../../support/child_process.hpp"
@@ -22,7 +21,8 @@ clock_sync: {{interval_ms: 50, window_samples: 1200}}
 nodes:
   association: {{host: 127.0.0.1, port: {}, subscribes: [sound]}}
   sound: {{host: 127.0.0.1, port: {}, subscribes: []}}
-)", master_port, client_port);
+)",
+                                       master_port, client_port);
   auto doc = config::load_config_string(yaml, "test-deployment");
   auto d = config::load_deployment(doc.root());
   doc.check_all_keys_used();
@@ -65,7 +65,8 @@ TEST(NodeRuntime, ClientClockSyncsToTheMasterDespiteOffsetAndDrift) {
   client.start();
   ASSERT_TRUE(wait_until([&] { return client.master_time(skewed.now_ns()).synced; }, 10s));
   // Loopback round trips are tens of microseconds: the bound soon shrinks well under a millisecond.
-  ASSERT_TRUE(wait_until([&] { return client.master_time(skewed.now_ns()).uncertainty_ms < 0.5; }, 20s));
+  ASSERT_TRUE(
+      wait_until([&] { return client.master_time(skewed.now_ns()).uncertainty_ms < 0.5; }, 20s));
   const auto local = skewed.now_ns();
   const auto truth = steady.now_ns();
   const auto est = client.master_time(local);
@@ -97,26 +98,31 @@ TEST(NodeRuntime, StampsEventsAndPublishesStatus) {
   std::mutex mu;
   std::vector<std::uint64_t> seqs;
   std::vector<std::string> nodes;
-  association.subscribe("sound", {v1::SOUND_EVENT}, [&](v1::MessageType, const std::string&, const auto& m) {
-    std::lock_guard lock(mu);
-    seqs.push_back(wire::header_of(m)->sequence());
-    nodes.push_back(wire::header_of(m)->node());
-  });
+  association.subscribe("sound", {v1::SOUND_EVENT},
+                        [&](v1::MessageType, const std::string&, const auto& m) {
+                          std::lock_guard lock(mu);
+                          seqs.push_back(wire::header_of(m)->sequence());
+                          nodes.push_back(wire::header_of(m)->node());
+                        });
   std::atomic<int> statuses{0};
-  sound.subscribe("association", {v1::NODE_STATUS}, [&](v1::MessageType, const std::string&, const auto& m) {
-    if (wire::header_of(m)->node() == "association") ++statuses;
-  });
-  ASSERT_TRUE(wait_until([&] { return sound.publisher().subscriber_count(v1::SOUND_EVENT) == 1; }, 10s));
+  sound.subscribe("association", {v1::NODE_STATUS},
+                  [&](v1::MessageType, const std::string&, const auto& m) {
+                    if (wire::header_of(m)->node() == "association") ++statuses;
+                  });
+  ASSERT_TRUE(
+      wait_until([&] { return sound.publisher().subscriber_count(v1::SOUND_EVENT) == 1; }, 10s));
   for (int i = 0; i < 5; ++i) {
     v1::SoundEvent e;
     sound.publish_event(e, sound.clock().now_ns());
     EXPECT_EQ(e.header().node(), "sound");
     EXPECT_EQ(e.header().sequence(), static_cast<std::uint64_t>(i + 1));
   }
-  ASSERT_TRUE(wait_until([&] {
-    std::lock_guard lock(mu);
-    return seqs.size() == 5;
-  }, 10s));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(mu);
+        return seqs.size() == 5;
+      },
+      10s));
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{1, 2, 3, 4, 5}));
   EXPECT_EQ(nodes.front(), "sound");
   EXPECT_TRUE(wait_until([&] { return statuses >= 2; }, 10s));

@@ -49,14 +49,17 @@ class Bag : public ::testing::Test {
   // Records `n` probe events from a live publisher into `log`.
   void record(const std::filesystem::path& log, int n) {
     const auto port = testing::free_port();
-    ChildProcess pub("sig-probe", {"publish", "--count", std::to_string(n), "--rate", "5000", "--listen", ep(port),
-                                   "--name", "sound", "--wait-timeout", "20"},
+    ChildProcess pub("sig-probe",
+                     {"publish", "--count", std::to_string(n), "--rate", "5000", "--listen",
+                      ep(port), "--name", "sound", "--wait-timeout", "20"},
                      dir, "pub");
-    ChildProcess rec("sig-bag", {"record", "--endpoint", ep(port), "--out", log.string(), "--topics", "sound"}, dir,
-                     "rec");
+    ChildProcess rec("sig-bag",
+                     {"record", "--endpoint", ep(port), "--out", log.string(), "--topics", "sound"},
+                     dir, "rec");
     ASSERT_EQ(pub.wait(60s), 0) << pub.err();
     // The publisher has written everything out; wait for the recorder to have it on disk.
-    ASSERT_TRUE(testing::wait_for_file_records(log, static_cast<std::uint64_t>(n), 20s)) << rec.err();
+    ASSERT_TRUE(testing::wait_for_file_records(log, static_cast<std::uint64_t>(n), 20s))
+        << rec.err();
     rec.signal(SIGINT);
     ASSERT_EQ(rec.wait(10s), 0) << rec.err();
     EXPECT_EQ(field(rec.out(), "recorded"), std::to_string(n)) << rec.out() << rec.err();
@@ -87,11 +90,13 @@ TEST_F(Bag, PlaysALogIntoALiveSubscriber) {
   const auto log = dir / "run.siglog";
   record(log, 500);
   const auto port = testing::free_port();
-  ChildProcess play("sig-bag", {"play", log.string(), "--pace", "fast", "--on-bag-port", "--listen", ep(port),
-                                "--wait-subscribers", "1"},
+  ChildProcess play("sig-bag",
+                    {"play", log.string(), "--pace", "fast", "--on-bag-port", "--listen", ep(port),
+                     "--wait-subscribers", "1"},
                     dir, "play");
-  ChildProcess sub("sig-probe", {"subscribe", "--from", ep(port), "--expect-node", "bag", "--count", "500",
-                                 "--check-order", "--name", "association", "--timeout", "30"},
+  ChildProcess sub("sig-probe",
+                   {"subscribe", "--from", ep(port), "--expect-node", "bag", "--count", "500",
+                    "--check-order", "--name", "association", "--timeout", "30"},
                    dir, "sub");
   ASSERT_EQ(sub.wait(60s), 0) << sub.out() << sub.err();
   ASSERT_EQ(play.wait(30s), 0) << play.err();
@@ -107,16 +112,19 @@ TEST_F(Bag, PlaysEachEventOnItsSendersPortAsThatNode) {
   record(log, 300);
   const auto port = testing::free_port();
   const std::string port_override = std::to_string(port);
-  ChildProcess play("sig-bag", {"play", log.string(), "--pace", "fast", "--wait-subscribers", "1",
-                                "--deployment.nodes.sound.port", port_override},
+  ChildProcess play("sig-bag",
+                    {"play", log.string(), "--pace", "fast", "--wait-subscribers", "1",
+                     "--deployment.nodes.sound.port", port_override},
                     dir, "play");
-  ChildProcess sub("sig-probe", {"subscribe", "--from", ep(port), "--expect-node", "sound", "--count", "300",
-                                 "--check-order", "--name", "association", "--timeout", "30"},
+  ChildProcess sub("sig-probe",
+                   {"subscribe", "--from", ep(port), "--expect-node", "sound", "--count", "300",
+                    "--check-order", "--name", "association", "--timeout", "30"},
                    dir, "sub");
   ASSERT_EQ(sub.wait(60s), 0) << sub.out() << sub.err() << play.err();
   ASSERT_EQ(play.wait(30s), 0) << play.err();
   EXPECT_EQ(field(sub.out(), "received"), "300");
-  EXPECT_NE(play.err().find("replaying 'sound' events on port " + port_override), std::string::npos) << play.err();
+  EXPECT_NE(play.err().find("replaying 'sound' events on port " + port_override), std::string::npos)
+      << play.err();
 }
 
 TEST_F(Bag, ConvertsToJsonLinesAndBackWithoutLoss) {
@@ -170,7 +178,8 @@ TEST_F(Bag, InfoCountsTopicsAndNodes) {
 }
 
 TEST_F(Bag, BadArgumentsAreClearErrors) {
-  ChildProcess bad_topic("sig-bag", {"record", "--out", (dir / "x.siglog").string(), "--topics", "sounds"}, dir, "bt");
+  ChildProcess bad_topic(
+      "sig-bag", {"record", "--out", (dir / "x.siglog").string(), "--topics", "sounds"}, dir, "bt");
   EXPECT_EQ(bad_topic.wait(30s), 2);
   EXPECT_NE(bad_topic.err().find("unknown topic 'sounds'"), std::string::npos) << bad_topic.err();
   ChildProcess bad_ext("sig-bag", {"record", "--out", (dir / "x.txt").string()}, dir, "be");

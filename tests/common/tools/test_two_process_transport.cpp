@@ -30,15 +30,16 @@ TEST_F(TwoProcess, AMillionSmallEventsArriveInOrderWithoutLoss) {
   // tests running) is absorbed rather than dropped: the claim is "no loss when it keeps up".
   // The publisher lingers until its queue is drained: a subscriber slower than 250 kHz (sanitizer
   // builds reach about 90 kHz) would otherwise lose the tail when the publisher exits.
-  ChildProcess pub("sig-probe",
-                   {"publish", "--count", "1000000", "--rate", "250000", "--payload-bytes", "100", "--listen",
-                    endpoint(), "--name", "sound", "--deployment.transport.max_queue_frames", "1000000",
-                    "--deployment.transport.max_queue_bytes", "536870912", "--wait-timeout", "20",
-                    "--linger", "30"},
-                   dir, "pub");
+  ChildProcess pub(
+      "sig-probe",
+      {"publish", "--count", "1000000", "--rate", "250000", "--payload-bytes", "100", "--listen",
+       endpoint(), "--name", "sound", "--deployment.transport.max_queue_frames", "1000000",
+       "--deployment.transport.max_queue_bytes", "536870912", "--wait-timeout", "20", "--linger",
+       "30"},
+      dir, "pub");
   ChildProcess sub("sig-probe",
-                   {"subscribe", "--from", endpoint(), "--expect-node", "sound", "--count", "1000000",
-                    "--check-order", "--name", "association", "--timeout", "60"},
+                   {"subscribe", "--from", endpoint(), "--expect-node", "sound", "--count",
+                    "1000000", "--check-order", "--name", "association", "--timeout", "60"},
                    dir, "sub");
   const auto sub_status = sub.wait(90s);
   const auto pub_status = pub.wait(30s);
@@ -55,18 +56,18 @@ TEST_F(TwoProcess, ASubscriberThatStopsReadingDoesNotSlowThePublisher) {
   // buffers and its 100 000-frame queue, so it must lose frames while the other peer receives
   // every one. A publisher that blocked on the stalled peer would never finish.
   ChildProcess pub("sig-probe",
-                   {"publish", "--count", "200000", "--rate", "100000", "--payload-bytes", "1000", "--listen",
-                    endpoint(), "--name", "sound", "--wait-subscribers", "2", "--wait-timeout", "20",
-                    "--deployment.transport.max_queue_frames", "100000", "--deployment.transport.max_queue_bytes",
-                    "268435456"},
+                   {"publish", "--count", "200000", "--rate", "100000", "--payload-bytes", "1000",
+                    "--listen", endpoint(), "--name", "sound", "--wait-subscribers", "2",
+                    "--wait-timeout", "20", "--deployment.transport.max_queue_frames", "100000",
+                    "--deployment.transport.max_queue_bytes", "268435456"},
                    dir, "pub");
   ChildProcess good("sig-probe",
-                    {"subscribe", "--from", endpoint(), "--count", "200000", "--check-order", "--name",
-                     "association", "--timeout", "60"},
+                    {"subscribe", "--from", endpoint(), "--count", "200000", "--check-order",
+                     "--name", "association", "--timeout", "60"},
                     dir, "good");
   ChildProcess stalled("sig-probe",
-                       {"subscribe", "--from", endpoint(), "--stall-after", "1000", "--stall-seconds", "120",
-                        "--name", "viewer", "--timeout", "150"},
+                       {"subscribe", "--from", endpoint(), "--stall-after", "1000",
+                        "--stall-seconds", "120", "--name", "viewer", "--timeout", "150"},
                        dir, "stalled");
   ASSERT_EQ(good.wait(90s), 0) << good.out() << good.err();
   ASSERT_EQ(pub.wait(30s), 0) << pub.out() << pub.err();
@@ -84,8 +85,9 @@ TEST_F(TwoProcess, ASubscriberThatStopsReadingDoesNotSlowThePublisher) {
 
 TEST_F(TwoProcess, KilledPublisherIsReconnectedAfterRestart) {
   auto first = std::make_unique<ChildProcess>(
-      "sig-probe", std::vector<std::string>{"publish", "--count", "0", "--rate", "2000", "--listen", endpoint(),
-                                            "--name", "sound"},
+      "sig-probe",
+      std::vector<std::string>{"publish", "--count", "0", "--rate", "2000", "--listen", endpoint(),
+                               "--name", "sound"},
       dir, "pub1");
   ChildProcess sub("sig-probe",
                    {"subscribe", "--from", endpoint(), "--expect-node", "sound", "--count", "3000",
@@ -98,9 +100,10 @@ TEST_F(TwoProcess, KilledPublisherIsReconnectedAfterRestart) {
   ASSERT_TRUE(sub.wait_for_log("publisher closed the connection", 10s) ||
               sub.err().find("read failed") != std::string::npos)
       << sub.err();
-  ChildProcess second("sig-probe",
-                      {"publish", "--count", "0", "--rate", "2000", "--listen", endpoint(), "--name", "sound"}, dir,
-                      "pub2");
+  ChildProcess second(
+      "sig-probe",
+      {"publish", "--count", "0", "--rate", "2000", "--listen", endpoint(), "--name", "sound"}, dir,
+      "pub2");
   ASSERT_EQ(sub.wait(60s), 0) << sub.out() << sub.err();
   EXPECT_EQ(u64(sub.out(), "connects"), 2u);
   EXPECT_GE(u64(sub.out(), "received"), 3000u);
@@ -109,8 +112,9 @@ TEST_F(TwoProcess, KilledPublisherIsReconnectedAfterRestart) {
 }
 
 TEST_F(TwoProcess, CleanStopOnSigterm) {
-  ChildProcess pub("sig-probe", {"publish", "--count", "0", "--rate", "100", "--listen", endpoint(), "--name",
-                                 "sound", "--wait-subscribers", "0"},
+  ChildProcess pub("sig-probe",
+                   {"publish", "--count", "0", "--rate", "100", "--listen", endpoint(), "--name",
+                    "sound", "--wait-subscribers", "0"},
                    dir, "pub");
   ASSERT_TRUE(pub.wait_for_log("publishing on", 20s)) << pub.err();
   pub.signal(SIGTERM);

@@ -5,7 +5,9 @@
 namespace sigtrack::transport::details {
 namespace {
 
-std::shared_ptr<const std::string> frame(const std::string& s) { return std::make_shared<const std::string>(s); }
+std::shared_ptr<const std::string> frame(const std::string& s) {
+  return std::make_shared<const std::string>(s);
+}
 
 std::vector<std::string> drain(PeerQueue& q) {
   std::vector<std::shared_ptr<const std::string>> out;

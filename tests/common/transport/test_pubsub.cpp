@@ -20,12 +20,13 @@ struct Inbox {
   std::vector<std::uint64_t> seqs;
   std::vector<v1::MessageType> types;
   void attach(Subscriber& sub) {
-    sub.on_event([this](v1::MessageType type, const std::string&, const google::protobuf::Message& m) {
-      std::lock_guard lock(mu);
-      types.push_back(type);
-      const auto* h = wire::header_of(m);
-      seqs.push_back(h ? h->sequence() : 0);
-    });
+    sub.on_event(
+        [this](v1::MessageType type, const std::string&, const google::protobuf::Message& m) {
+          std::lock_guard lock(mu);
+          types.push_back(type);
+          const auto* h = wire::header_of(m);
+          seqs.push_back(h ? h->sequence() : 0);
+        });
   }
   std::size_t size() {
     std::lock_guard lock(mu);
@@ -47,9 +48,9 @@ class PubSub : public ::testing::Test {
   std::unique_ptr<Subscriber> make_subscriber(std::uint16_t port, TransportOptions o,
                                               std::vector<v1::MessageType> topics,
                                               std::string expected = "sound") {
-    return std::make_unique<Subscriber>(executor.context(), std::move(o),
-                                        Endpoint{std::move(expected), "127.0.0.1", port}, std::move(topics),
-                                        clock::SteadyClock::instance(), sub_log.logger);
+    return std::make_unique<Subscriber>(
+        executor.context(), std::move(o), Endpoint{std::move(expected), "127.0.0.1", port},
+        std::move(topics), clock::SteadyClock::instance(), sub_log.logger);
   }
   void publish_until_received(Publisher& pub, Inbox& inbox, std::size_t n) {
     for (std::uint64_t i = 1; i <= n; ++i) pub.publish(sound_event(i));
@@ -87,7 +88,8 @@ TEST_F(PubSub, DeliversInOrderOnlyTheSubscribedTopics) {
 
 TEST_F(PubSub, WrongKeyIsRefusedAndLoggedOnBothSides) {
   auto pub = make_publisher();
-  auto sub = make_subscriber(pub->port(), options_for("association", "another-key-000000000"), {v1::SOUND_EVENT});
+  auto sub = make_subscriber(pub->port(), options_for("association", "another-key-000000000"),
+                             {v1::SOUND_EVENT});
   Inbox inbox;
   inbox.attach(*sub);
   sub->start();
@@ -105,8 +107,9 @@ TEST_F(PubSub, ClientWithWrongKeyIsRefusedByThePublisher) {
   RawClient raw(pub->port());
   EXPECT_FALSE(raw.handshake("association", "not-the-key-0000000"));
   EXPECT_TRUE(raw.closed_by_peer());
-  EXPECT_TRUE(pub_log.eventually_contains("refused peer 'association' at 127.0.0.1:" +
-                                          std::to_string(raw.local_port()) + ": authentication failed (wrong key)"));
+  EXPECT_TRUE(pub_log.eventually_contains(
+      "refused peer 'association' at 127.0.0.1:" + std::to_string(raw.local_port()) +
+      ": authentication failed (wrong key)"));
   EXPECT_EQ(pub->stats().refused, 1u);
 }
 
@@ -139,7 +142,8 @@ TEST_F(PubSub, UnknownNodeIsRefused) {
   auto o = options_for("attention");
   o.allowed_peers = {"motor", "viewer"};
   auto pub = make_publisher(o);
-  auto sub = make_subscriber(pub->port(), options_for("intruder"), {v1::MOTOR_COMMAND}, "attention");
+  auto sub =
+      make_subscriber(pub->port(), options_for("intruder"), {v1::MOTOR_COMMAND}, "attention");
   sub->start();
   ASSERT_TRUE(pub_log.eventually_contains("unknown node 'intruder'"));
   ASSERT_TRUE(sub_log.eventually_contains("publisher refused us: unknown node 'intruder'"));
@@ -155,7 +159,8 @@ TEST_F(PubSub, SubscriberRefusesAPublisherThatIsNotTheExpectedNode) {
   auto pub = make_publisher(options_for("rogue"));
   auto sub = make_subscriber(pub->port(), options_for("motor"), {v1::MOTOR_COMMAND}, "attention");
   sub->start();
-  ASSERT_TRUE(sub_log.eventually_contains("publisher says it is 'rogue', the deployment expects 'attention'"));
+  ASSERT_TRUE(sub_log.eventually_contains(
+      "publisher says it is 'rogue', the deployment expects 'attention'"));
   EXPECT_EQ(sub->stats().connects, 0u);
 }
 
@@ -181,7 +186,8 @@ TEST_F(PubSub, SlowSubscriberLosesOldestFramesAndDoesNotStallOthers) {
     for (int k = 0; k < 40; ++k) e.add_candidates()->set_azimuth_deg(k);
     pub->publish(e);
     if (i % 1000 == 0) {
-      ASSERT_TRUE(wait_for([&] { return fast_inbox.size() >= i; })) << fast_inbox.size() << " of " << i;
+      ASSERT_TRUE(wait_for([&] { return fast_inbox.size() >= i; }))
+          << fast_inbox.size() << " of " << i;
     }
   }
   std::uint64_t slow_dropped = 0;

@@ -44,18 +44,23 @@ std::vector<Fault> faults() {
       {"random bytes after the handshake", true,
        [] { return std::string("\x01\x02garbage-garbage-garbage", 25); }, "bad magic"},
       {"wrong magic", false, [] { return "SIGX" + header_bytes(1, 0).substr(4); }, "bad magic"},
-      {"wrong version", false, [] { return header_bytes(v1::HELLO, 0, 9); }, "unsupported protocol version"},
+      {"wrong version", false, [] { return header_bytes(v1::HELLO, 0, 9); },
+       "unsupported protocol version"},
       {"length over the maximum", false, [] { return header_bytes(v1::HELLO, 0x7fffffff); },
        "larger than the configured maximum"},
       {"unknown type", true, [] { return header_bytes(999, 0); }, "unknown message type"},
       {"payload that does not parse", false,
-       [] { return header_bytes(v1::HELLO, 4) + std::string("\xff\xff\xff\xff", 4); }, "does not parse"},
+       [] { return header_bytes(v1::HELLO, 4) + std::string("\xff\xff\xff\xff", 4); },
+       "does not parse"},
       {"payload that does not parse after the handshake", true,
-       [] { return header_bytes(v1::TIME_SYNC_REQUEST, 3) + std::string("\x0a\x05z", 3); }, "does not parse"},
-      {"truncated frame then close", true, [] { return header_bytes(v1::HEARTBEAT, 100) + std::string(40, 'a'); },
+       [] { return header_bytes(v1::TIME_SYNC_REQUEST, 3) + std::string("\x0a\x05z", 3); },
+       "does not parse"},
+      {"truncated frame then close", true,
+       [] { return header_bytes(v1::HEARTBEAT, 100) + std::string(40, 'a'); },
        "in the middle of a frame"},
       {"event sent to a publisher", true,
-       [] { return wire::encode_frame(v1::SOUND_EVENT, sound_event(1)); }, "unexpected SOUND_EVENT"},
+       [] { return wire::encode_frame(v1::SOUND_EVENT, sound_event(1)); },
+       "unexpected SOUND_EVENT"},
   };
 }
 
@@ -70,11 +75,13 @@ TEST_P(WireFaults, DropOnlyTheOffendingConnection) {
   CapturedLog sub_log("sub");
   auto opts = options_for("sound");
   opts.max_frame_bytes = 1 << 20;
-  Publisher pub(executor.context(), opts, "127.0.0.1", 0, clock::SteadyClock::instance(), log.logger);
+  Publisher pub(executor.context(), opts, "127.0.0.1", 0, clock::SteadyClock::instance(),
+                log.logger);
   pub.start();
 
-  Subscriber good(executor.context(), options_for("association"), {"sound", "127.0.0.1", pub.port()},
-                  {v1::SOUND_EVENT}, clock::SteadyClock::instance(), sub_log.logger);
+  Subscriber good(executor.context(), options_for("association"),
+                  {"sound", "127.0.0.1", pub.port()}, {v1::SOUND_EVENT},
+                  clock::SteadyClock::instance(), sub_log.logger);
   std::atomic<std::uint64_t> last_seq{0};
   good.on_event([&](v1::MessageType, const std::string&, const google::protobuf::Message& m) {
     last_seq = wire::header_of(m)->sequence();
@@ -109,7 +116,8 @@ TEST_P(WireFaults, DropOnlyTheOffendingConnection) {
   executor.stop();
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFaults, WireFaults, ::testing::Range(0, static_cast<int>(faults().size())),
+INSTANTIATE_TEST_SUITE_P(AllFaults, WireFaults,
+                         ::testing::Range(0, static_cast<int>(faults().size())),
                          [](const ::testing::TestParamInfo<int>& p) {
                            std::string n = faults()[static_cast<std::size_t>(p.param)].name;
                            for (auto& c : n)

@@ -38,7 +38,8 @@ struct CapturedLog {
   std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink =
       std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(1000);
   std::shared_ptr<spdlog::logger> logger;
-  explicit CapturedLog(const std::string& name) : logger(std::make_shared<spdlog::logger>(name, sink)) {
+  explicit CapturedLog(const std::string& name)
+      : logger(std::make_shared<spdlog::logger>(name, sink)) {
     logger->set_level(spdlog::level::debug);
   }
   bool contains(const std::string& text) const {
@@ -79,8 +80,12 @@ class RawClient {
     boost::system::error_code ignored;
     socket_.close(ignored);
   }
-  void send_bytes(const std::string& bytes) { boost::asio::write(socket_, boost::asio::buffer(bytes)); }
-  void send(v1::MessageType type, const google::protobuf::Message& m) { send_bytes(wire::encode_frame(type, m)); }
+  void send_bytes(const std::string& bytes) {
+    boost::asio::write(socket_, boost::asio::buffer(bytes));
+  }
+  void send(v1::MessageType type, const google::protobuf::Message& m) {
+    send_bytes(wire::encode_frame(type, m));
+  }
 
   // Reads one frame (blocking); nullopt on EOF/error.
   std::optional<wire::Frame> read_frame() {

@@ -13,9 +13,9 @@
 // A main() is `return run_node_main(argc, argv, program);`: errors in the configuration exit with
 // status 2 and a message naming file, line and key; other failures exit 1; a clean stop exits 0.
 
-#include <CLI/CLI.hpp>
 #include <spdlog/logger.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -77,9 +77,9 @@ class NodeContext {
 };
 
 struct NodeProgram {
-  std::string program;       // executable name, e.g. "sig-sound"
-  std::string node;          // default node name, e.g. "sound"
-  std::string summary;       // first line of --help
+  std::string program;          // executable name, e.g. "sig-sound"
+  std::string node;             // default node name, e.g. "sound"
+  std::string summary;          // first line of --help
   bool config_required = true;  // tools may run without a parameter file
   // Adds the program's own flags and subcommands (CLI11).
   std::function<void(CLI::App&)> add_options;

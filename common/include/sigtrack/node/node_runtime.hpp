@@ -68,7 +68,8 @@ class NodeRuntime {
   transport::Subscriber& subscribe(const std::string& node, std::vector<v1::MessageType> topics,
                                    transport::EventHandler handler,
                                    transport::ConnectionHandler on_connection = {});
-  transport::Subscriber& subscribe(transport::Endpoint endpoint, std::vector<v1::MessageType> topics,
+  transport::Subscriber& subscribe(transport::Endpoint endpoint,
+                                   std::vector<v1::MessageType> topics,
                                    transport::EventHandler handler,
                                    transport::ConnectionHandler on_connection = {});
 

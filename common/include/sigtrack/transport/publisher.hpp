@@ -34,11 +34,11 @@ struct PeerStats {
 };
 
 struct PublisherStats {
-  std::uint64_t published = 0;          // publish() calls
-  std::uint64_t dropped = 0;            // frames dropped over all peers, ever
-  std::uint64_t refused = 0;            // connections refused (auth, unknown node)
-  std::uint64_t protocol_errors = 0;    // connections dropped for bad frames
-  std::vector<PeerStats> peers;         // current connections
+  std::uint64_t published = 0;        // publish() calls
+  std::uint64_t dropped = 0;          // frames dropped over all peers, ever
+  std::uint64_t refused = 0;          // connections refused (auth, unknown node)
+  std::uint64_t protocol_errors = 0;  // connections dropped for bad frames
+  std::vector<PeerStats> peers;       // current connections
 };
 
 class Publisher {

@@ -37,9 +37,9 @@ using TimeSyncHandler = std::function<void(const v1::TimeSyncReply& reply, clock
 
 struct SubscriberStats {
   bool connected = false;
-  std::uint64_t connects = 0;          // successful handshakes
-  std::uint64_t received = 0;          // events delivered
-  std::uint64_t auth_failures = 0;     // refused by the publisher, or publisher failed our check
+  std::uint64_t connects = 0;       // successful handshakes
+  std::uint64_t received = 0;       // events delivered
+  std::uint64_t auth_failures = 0;  // refused by the publisher, or publisher failed our check
   std::uint64_t protocol_errors = 0;
 };
 
