@@ -12,8 +12,7 @@ Nanos SteadyClock::now_ns() const {
 }
 
 void SteadyClock::sleep_until_ns(Nanos t) {
-  const auto deadline =
-      std::chrono::steady_clock::time_point(std::chrono::nanoseconds(t));
+  const auto deadline = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(t));
   std::this_thread::sleep_until(deadline);
 }
 

@@ -137,7 +137,8 @@ int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
         latency_us.push_back(static_cast<double>(now - h->local_capture_time_ns()) / 1e3);
         if (expected_seq != 0 && h->sequence() != expected_seq) ++gaps;
         expected_seq = h->sequence() + 1;
-        if (auto* s = sub_ptr.load(); o.stall_after > 0 && received == o.stall_after && s != nullptr)
+        if (auto* s = sub_ptr.load();
+            o.stall_after > 0 && received == o.stall_after && s != nullptr)
           s->set_paused(true);
       },
       [&](bool up) {

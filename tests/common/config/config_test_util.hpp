@@ -2,8 +2,6 @@
 // Helpers for the config tests: catching the ConfigError a call throws, and temporary folders.
 
 #include <gtest/gtest.h>
-
-#include "../../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "../../support/temp_dir.hpp"
 #include "sigtrack/config/config.hpp"
 
 namespace sigtrack::config::testing {

@@ -5,8 +5,6 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
-
-#include "../../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../../support/temp_dir.hpp"
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/wire/messages.hpp"
 

@@ -4,14 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include "../../support/temp_dir.hpp"
-
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "../../support/temp_dir.hpp"
 
 namespace sigtrack::sources::testing {
 

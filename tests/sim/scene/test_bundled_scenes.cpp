@@ -60,9 +60,10 @@ class BundledScene : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BundledScene, LoadsAndUsesHeldOutMaterial) {
   // Missing data is a failure, never a skip (DATA.md): name what to install.
-  ASSERT_TRUE(have_media()) << "needs the Debian packages asterisk-core-sounds-en-wav and "
-                               "asterisk-core-sounds-it-wav (scripts/setup.sh) and ../shared/data/orl_faces "
-                               "(or SIG_DATA_DIR)";
+  ASSERT_TRUE(have_media())
+      << "needs the Debian packages asterisk-core-sounds-en-wav and "
+         "asterisk-core-sounds-it-wav (scripts/setup.sh) and ../shared/data/orl_faces "
+         "(or SIG_DATA_DIR)";
   const Scene s = load_scene(source_dir() / "config/scenes" / GetParam());
   EXPECT_GT(s.duration_s, 0.0);
   for (const Person& p : s.people) {

@@ -183,7 +183,8 @@ TEST(Paper2Scene, TimelineOfTheStory) {
   // Missing data is a failure, never a skip (DATA.md): name what to install.
   ASSERT_TRUE(std::filesystem::is_directory("/usr/share/asterisk/sounds/it_IT_m_Carlo"))
       << "needs the Debian package asterisk-core-sounds-it-wav (scripts/setup.sh)";
-  ASSERT_FALSE(default_data_dir().empty()) << "needs ../shared beside the checkout, or SIG_DATA_DIR";
+  ASSERT_FALSE(default_data_dir().empty())
+      << "needs ../shared beside the checkout, or SIG_DATA_DIR";
   const char* env = std::getenv("SIGTRACK_SOURCE_DIR");
   const std::filesystem::path src = env != nullptr ? env : SIGTRACK_TEST_SOURCE_DIR;
   const Scene s = load_scene(src / "config/scenes/paper2-two-speakers.yaml");

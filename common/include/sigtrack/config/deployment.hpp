@@ -54,7 +54,8 @@ struct TransportSettings {
 };
 
 struct ClockSyncSettings {
-  std::uint32_t interval_ms = 50;  // between four-timestamp exchanges once synced (see clock_sync.hpp)
+  std::uint32_t interval_ms =
+      50;  // between four-timestamp exchanges once synced (see clock_sync.hpp)
   std::uint32_t window_samples = 1200;  // recent exchanges kept (60 s at 50 ms)
 };
 
