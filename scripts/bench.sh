@@ -3,6 +3,7 @@
 #   bash scripts/bench.sh            all
 #   bash scripts/bench.sh transport  loopback throughput and latency (two processes)
 #   bash scripts/bench.sh clock      clock-sync error under 0-20 ms jitter
+#   bash scripts/bench.sh sim        scene rendering speed (x real time, one core)
 # Throughput: one publisher process pinned to CPU 0, one subscriber pinned to CPU 1, ~100-byte
 # events, as fast as the publisher can go. Latency: the same pair at 10 000 events/s; latency is
 # the subscriber's receive time minus the publisher's capture stamp (same host, same monotonic clock).
@@ -44,4 +45,16 @@ fi
 if [ "$what" = all ] || [ "$what" = clock ]; then
   echo "== clock sync: error after 10 s / 60 s, offset -3.7 s, +-200 ppm, 0-20 ms symmetric jitter"
   "$BUILD/bench/bench_clock_sync" --seeds=300
+fi
+if [ "$what" = all ] || [ "$what" = sim ]; then
+  echo "== sim: binaural rendering of 20 s of one moving talker, one core"
+  "$BUILD/bench/bench_sim_audio"
+  if [ -x "$BUILD/bench/bench_sim_video" ]; then
+    echo "== sim: camera and stereo rendering, one core"
+    "$BUILD/bench/bench_sim_video"
+  fi
+  echo "== sim: whole paper-2 scene (20 s, two talkers, KEMAR, room) through sig-scene render"
+  tmp=$(mktemp -d)
+  "$BUILD/bin/sig-scene" render config/scenes/paper2-two-speakers.yaml --out "$tmp" --log-level warn
+  rm -rf "$tmp"
 fi

@@ -1,2 +1,2 @@
 sigtrack_add_executable(sig-scene SOURCES scene/main.cpp
-  DEPS sigtrack::sim_render sigtrack::node sigtrack::eventlog PkgConfig::SNDFILE)
+  DEPS sigtrack::sim_render sigtrack::sim_events sigtrack::sim_video sigtrack::node sigtrack::eventlog PkgConfig::SNDFILE)

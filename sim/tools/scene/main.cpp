@@ -3,8 +3,11 @@
 //   sig-scene render config/scenes/paper2-two-speakers.yaml --out DIR
 //
 // writes DIR/audio.wav (48 kHz float; left ear, right ear, inner left, inner right),
-// DIR/truth.jsonl (every 10 ms) and DIR/motor.jsonl (the body yaw as motor-state events, the
-// --motor-log of the offline nodes). Camera and stereo video are not rendered yet (issue 3).
+// DIR/truth.jsonl (every 10 ms), DIR/motor.jsonl (the body yaw as motor-state events, the
+// --motor-log of the offline nodes) and DIR/events.siglog (sensor events drawn from the truth with
+// noise: the event level, for association and attention without the sensor nodes), and unless
+// --skip-video: DIR/camera.avi, DIR/stereo_left.avi, DIR/stereo_right.avi (MJPG, each with a
+// <video>.time.yaml frame-time sidecar) and DIR/disparity/NNNNNN.png (ground truth, 16 x px).
 #include <sndfile.h>
 
 #include <chrono>
@@ -13,9 +16,11 @@
 
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/node/node_main.hpp"
+#include "sigtrack/sim/events.hpp"
 #include "sigtrack/sim/scene.hpp"
 #include "sigtrack/sim/scene_audio.hpp"
 #include "sigtrack/sim/truth.hpp"
+#include "sigtrack/sim/video.hpp"
 
 namespace {
 
@@ -26,6 +31,7 @@ struct Options {
   std::string scene;
   std::string out;
   int channels = 4;
+  bool skip_video = false;
 };
 
 void write_wav(const fs::path& path, const std::vector<float>& interleaved, int channels,
@@ -79,9 +85,22 @@ int run_render(node::NodeContext& ctx, const Options& o) {
   sim::write_truth_jsonl(out / "truth.jsonl", truth);
   write_motor_log(out / "motor.jsonl", scene);
   ctx.log().info("wrote {} truth frames and the body-yaw log", truth.size());
+  const auto events = sim::simulate_events(scene, truth, sim::EventNoise{}, scene.seed);
+  sim::write_event_log(out / "events.siglog", events);
+  ctx.log().info("wrote {} event-level sensor events to events.siglog", events.size());
   const auto hrirs = sim::make_hrir_set(scene);
   const auto audio = sim::render_scene_audio(scene, *hrirs);
   write_wav(out / "audio.wav", audio.interleaved(o.channels), o.channels, audio.sample_rate_hz);
+  if (!o.skip_video) {
+    const auto faces = sim::FaceImages::load(scene);
+    const auto frames = sim::write_camera_video(scene, faces, out / "camera.avi");
+    std::size_t stereo_frames = 0;
+    if (scene.robot.stereo_baseline_m > 0.0)
+      stereo_frames = sim::write_stereo_videos(scene, faces, out / "stereo_left.avi",
+                                               out / "stereo_right.avi", out / "disparity");
+    ctx.log().info("wrote {} camera frames and {} stereo pairs with ground-truth disparity", frames,
+                   stereo_frames);
+  }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ctx.log().info("rendered {:.1f} s of {}-channel audio in {:.2f} s ({:.1f}x real time)",
                  scene.duration_s, o.channels, secs, scene.duration_s / secs);

@@ -167,6 +167,19 @@ TEST(SigScene, RenderWritesAudioTruthAndBodyYaw) {
     ++n;
   }
   EXPECT_EQ(n, 201u);
+  // The event level: sensor events from the truth, readable, with the talker's sound events.
+  auto events = eventlog::open_log_reader((tmp / "out/events.siglog").string());
+  std::size_t sound = 0;
+  while (auto r = events->next()) sound += r->type == v1::SOUND_EVENT ? 1 : 0;
+  EXPECT_FALSE(events->error().has_value());
+  EXPECT_GT(sound, 0u);
+  // Camera and stereo videos at the scene's frame rate (2 s at 30 fps), with their sidecars.
+  for (const char* video : {"camera.avi", "stereo_left.avi", "stereo_right.avi"}) {
+    EXPECT_TRUE(std::filesystem::exists(tmp / "out" / video)) << video;
+    EXPECT_TRUE(std::filesystem::exists(tmp / "out" / (std::string(video) + ".time.yaml")))
+        << video;
+  }
+  EXPECT_TRUE(std::filesystem::exists(tmp / "out/disparity/000059.png"));
 }
 
 }  // namespace
