@@ -102,8 +102,11 @@ int run_render(node::NodeContext& ctx, const Options& o) {
                    stereo_frames);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ctx.log().info("rendered {:.1f} s of {}-channel audio in {:.2f} s ({:.1f}x real time)",
-                 scene.duration_s, o.channels, secs, scene.duration_s / secs);
+  ctx.log().info(
+      "rendered the {:.1f} s scene ({}-channel audio, truth, events{}) in {:.2f} s ({:.1f}x real "
+      "time)",
+      scene.duration_s, o.channels, o.skip_video ? "" : ", video, stereo", secs,
+      scene.duration_s / secs);
   std::cout << "out=" << out.string() << " duration_s=" << scene.duration_s
             << " truth_frames=" << truth.size() << " render_s=" << secs << std::endl;
   return 0;
