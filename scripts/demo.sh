@@ -2,7 +2,8 @@
 # The main job. Until the nodes exist (issues 3-11) it sets up, builds everything, lists what is
 # there, and runs a short loopback round trip over real TCP: sig-probe publishes events as the
 # "sound" node, sig-bag records them, and the recording is summarised and printed as JSON lines.
-# Output: out/demo/ (run.siglog, run.jsonl, logs).
+# Then it renders the bundled default scene (sig-scene) and scores its event-level sound events
+# against the scene's truth (sig-score). Output: out/demo/ (run.siglog, run.jsonl, scene/, logs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -40,6 +41,14 @@ build/bin/sig-bag info "$out/run.siglog" | sed 's/^/  /'
 build/bin/sig-bag convert "$out/run.siglog" "$out/run.jsonl" 2>/dev/null
 echo "  first event as JSON:"
 head -n 1 "$out/run.jsonl" | cut -c1-300 | sed 's/^/    /'
+echo
+echo "== the bundled default scene (paper 2's two speakers): sig-scene render -> $out/scene"
+build/bin/sig-scene render config/scenes/paper2-two-speakers.yaml --out "$out/scene" 2>"$out/scene.log" \
+  | sed 's/^/  /'
+ls "$out/scene" | sed 's/^/    /'
+echo "  the simulated sound events scored against the scene's truth (sig-score --kind sound):"
+build/bin/sig-score --truth "$out/scene/truth.jsonl" --events "$out/scene/events.siglog" --kind sound \
+  --json "$out/scene/score-sound.json" 2>"$out/score.log" | sed 's/^/    /'
 echo
 echo "Logs and recordings are in $out/. The full demo (all eight nodes on the bundled scene) comes"
 echo "with the system issue; see README.md, 'Where the project stands'."

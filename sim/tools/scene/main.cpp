@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   program.program = "sig-scene";
   program.node = "scene";
   program.summary =
-      "sig-scene: render a simulated scene into audio, ground truth and a body-yaw log";
+      "sig-scene: render a simulated scene into audio, video, stereo, ground truth and event logs";
   program.config_required = false;
   program.add_options = [&](CLI::App& app) {
     app.require_subcommand(1);
