@@ -1,6 +1,7 @@
 #include "sigtrack/wire/messages.hpp"
 
 #include <array>
+#include <stdexcept>
 #include <utility>
 
 namespace sigtrack::wire {
@@ -69,6 +70,21 @@ std::vector<v1::MessageType> all_event_types() {
   std::vector<v1::MessageType> out;
   for (const auto& e : registry())
     if (!e.topic.empty()) out.push_back(e.type);
+  return out;
+}
+
+std::vector<v1::MessageType> topics_from_names(const std::vector<std::string>& names) {
+  std::vector<v1::MessageType> out;
+  for (const auto& n : names) {
+    const auto t = topic_from_name(n);
+    if (!t) {
+      std::string all;
+      for (auto e : all_event_types())
+        all += (all.empty() ? "" : ", ") + std::string(topic_name(e));
+      throw std::invalid_argument("--topics: unknown topic '" + n + "' (expected: " + all + ")");
+    }
+    out.push_back(*t);
+  }
   return out;
 }
 

@@ -38,19 +38,7 @@ struct Options {
 };
 
 std::vector<v1::MessageType> parse_topics(const std::vector<std::string>& names) {
-  if (names.empty()) return wire::all_event_types();
-  std::vector<v1::MessageType> out;
-  for (const auto& n : names) {
-    const auto t = wire::topic_from_name(n);
-    if (!t) {
-      std::string all;
-      for (auto e : wire::all_event_types())
-        all += (all.empty() ? "" : ", ") + std::string(wire::topic_name(e));
-      throw std::invalid_argument("--topics: unknown topic '" + n + "' (expected: " + all + ")");
-    }
-    out.push_back(*t);
-  }
-  return out;
+  return names.empty() ? wire::all_event_types() : wire::topics_from_names(names);
 }
 
 int run_record(node::NodeContext& ctx, const Options& o) {

@@ -106,12 +106,7 @@ double percentile(std::vector<double>& v, double q) {
 
 int run_subscribe(node::NodeContext& ctx, const SubscribeOptions& o) {
   ctx.check_params();
-  std::vector<v1::MessageType> topics;
-  for (const auto& t : o.topics) {
-    const auto type = wire::topic_from_name(t);
-    if (!type) throw std::invalid_argument("--topics: unknown topic '" + t + "'");
-    topics.push_back(*type);
-  }
+  const auto topics = wire::topics_from_names(o.topics);
   auto& rt = ctx.runtime();
   rt.install_signal_handlers();
   rt.start();

@@ -24,6 +24,9 @@ std::unique_ptr<google::protobuf::Message> new_message(v1::MessageType type);
 std::string_view topic_name(v1::MessageType type);
 std::optional<v1::MessageType> topic_from_name(std::string_view name);
 std::vector<v1::MessageType> all_event_types();
+// Topic names as given on a command line -> types; an unknown name is std::invalid_argument
+// naming it and the accepted names.
+std::vector<v1::MessageType> topics_from_names(const std::vector<std::string>& names);
 
 // The MessageType of a message by its descriptor, or MESSAGE_TYPE_UNSPECIFIED.
 v1::MessageType type_of(const google::protobuf::Message& message);
