@@ -114,10 +114,7 @@ SceneAudio render_scene_audio(const Scene& scene, const HrirSet& hrirs, int samp
                          scene.seed + 1);
   MotorNoiseOptions motor;
   motor.seed = scene.seed + 2;
-  // The turning speed from the yaw key-frames (central difference over 10 ms).
-  motor.yaw_rate_deg_s_at = [yaw_at](double t) {
-    return (yaw_at(t + 0.005) - yaw_at(t - 0.005)) / 0.01;
-  };
+  motor.yaw_rate_deg_s_at = [&scene](double t) { return body_yaw_rate_at(scene, t); };
   const auto inner = add_motor_noise(out.ears, motor);
   out.inner_left = inner.inner_left;
   out.inner_right = inner.inner_right;

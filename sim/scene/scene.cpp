@@ -341,6 +341,10 @@ geometry::Point3 person_position_at(const Person& person, double t_s) {
   return {a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m), person.head_height_m};
 }
 
+double body_yaw_rate_at(const Scene& scene, double t_s) {
+  return (body_yaw_at(scene, t_s + 0.005) - body_yaw_at(scene, t_s - 0.005)) / 0.01;
+}
+
 double body_yaw_at(const Scene& scene, double t_s) {
   if (scene.body_yaw.empty()) return scene.robot.initial_yaw_deg;
   const auto [i, w] = bracket(scene.body_yaw, t_s);

@@ -61,8 +61,7 @@ void write_motor_log(const fs::path& path, const sim::Scene& scene) {
     m.mutable_header()->set_capture_time_ns(t_ns);
     m.mutable_header()->set_local_capture_time_ns(t_ns);
     m.set_body_yaw_deg(sim::body_yaw_at(scene, t));
-    m.set_velocity_deg_s((sim::body_yaw_at(scene, t + 0.005) - sim::body_yaw_at(scene, t - 0.005)) /
-                         0.01);
+    m.set_velocity_deg_s(sim::body_yaw_rate_at(scene, t));
     m.set_target_yaw_deg(m.body_yaw_deg());
     m.set_mode(v1::MOTOR_REPLAY);
     eventlog::write_event(*writer, t_ns, m, "sig-scene");

@@ -137,5 +137,7 @@ Scene load_scene_string(std::string_view yaml_text, const std::string& source_na
 // Linear interpolation of key-frames, held constant before the first and after the last.
 geometry::Point3 person_position_at(const Person& person, double t_s);
 double body_yaw_at(const Scene& scene, double t_s);
+// The body's turning speed (deg/s) at t_s: central difference over 10 ms of body_yaw_at.
+double body_yaw_rate_at(const Scene& scene, double t_s);
 
 }  // namespace sigtrack::sim
