@@ -1,0 +1,3 @@
+# Frames in, sound events out: the front end, the localizer and motor-noise handling wired in
+# the order of paper 1 §4.1.
+sigtrack_add_audition_part(pipeline SOURCES src/motor_noise_canceller.cpp)

@@ -1,0 +1,2 @@
+sigtrack_add_test(test_motor_noise_canceller SOURCES test_motor_noise_canceller.cpp
+  DEPS sigtrack::audition_pipeline LABELS unit)
