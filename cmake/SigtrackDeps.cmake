@@ -14,6 +14,8 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(MYSOFA REQUIRED IMPORTED_TARGET libmysofa)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
+# ALSA capture (common/src/sources/alsa_audio_source.cpp); libasound2-dev in scripts/setup.sh.
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 if(SIGTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

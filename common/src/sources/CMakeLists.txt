@@ -1,6 +1,6 @@
 # sources: audio, camera and stereo-pair inputs behind one interface each, a backend per scheme
-# (see common/include/sigtrack/sources/). Built-in backends read recordings; ALSA, live cameras
-# and the simulator register theirs from their own libraries.
+# (see common/include/sigtrack/sources/). Built-in backends read recordings and capture from ALSA;
+# live cameras and the simulator register theirs from their own libraries.
 sigtrack_add_area(sources
   SOURCES
     input_uri.cpp
@@ -9,11 +9,12 @@ sigtrack_add_area(sources
     natural_order.cpp
     audio_source.cpp
     sndfile_audio_source.cpp
+    alsa_audio_source.cpp
     video_source.cpp
     opencv_video_file_source.cpp
     image_folder_source.cpp
     stereo_source.cpp
     pair_source.cpp
   DEPS sigtrack::clock ${OpenCV_LIBS}
-  PRIVATE_DEPS PkgConfig::SNDFILE yaml-cpp)
+  PRIVATE_DEPS PkgConfig::SNDFILE PkgConfig::ALSA spdlog::spdlog yaml-cpp)
 target_include_directories(sigtrack_sources PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

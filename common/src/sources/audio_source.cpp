@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "details/alsa_capture.hpp"
 #include "details/backends.hpp"
 #include "details/registry.hpp"
 
@@ -11,6 +12,7 @@ namespace {
 details::BackendRegistry<AudioBackendFactory>& registry() {
   static details::BackendRegistry<AudioBackendFactory> instance{
       {InputUri::Scheme::kFile, &details::open_sndfile_audio_source},
+      {InputUri::Scheme::kAlsa, &details::open_alsa_audio_source},
   };
   return instance;
 }

@@ -383,9 +383,6 @@ TEST(SndfileAudioSource, ZeroFramesIsAProgrammingError) {
 TEST(AudioBackends, SchemesNotBuiltHereSayWhoProvidesThem) {
   clock::ManualClock clock;
   EXPECT_TRUE(throws_with<SourceError>(
-      [&] { open_audio_source(parse_input_uri("alsa:default"), {}, clock); },
-      "alsa: input is provided by the ALSA backend of sig-sound (not built in this build)"));
-  EXPECT_TRUE(throws_with<SourceError>(
       [&] { open_audio_source(parse_input_uri("sim:scene.yaml"), {}, clock); },
       "sim: input is provided by the scene simulator"));
   EXPECT_TRUE(
@@ -396,7 +393,8 @@ TEST(AudioBackends, SchemesNotBuiltHereSayWhoProvidesThem) {
       "is a recorded event log"));
 }
 
-// A later issue's backend: registers for alsa: and is then what open_audio_source() picks.
+// A backend registered later replaces the built-in one for its scheme (here alsa:) and is then
+// what open_audio_source() picks, until the built-in is put back.
 class ConstantSource final : public AudioSource {
  public:
   AudioFormat format() const override { return {8000, 1}; }
@@ -408,22 +406,27 @@ class ConstantSource final : public AudioSource {
 
 TEST(AudioBackends, ALaterBackendRegistersWithoutTouchingTheFactory) {
   clock::ManualClock clock;
-  ASSERT_FALSE(has_audio_backend(InputUri::Scheme::kAlsa));
+  ASSERT_TRUE(has_audio_backend(InputUri::Scheme::kAlsa)) << "alsa: is built in";
   std::string seen_target;
   const auto previous = register_audio_backend(
       InputUri::Scheme::kAlsa, [&](const InputUri& uri, const AudioSourceOptions&, clock::Clock&) {
         seen_target = uri.target;
         return std::make_unique<ConstantSource>();
       });
-  EXPECT_FALSE(previous);
+  EXPECT_TRUE(previous) << "the built-in ALSA backend it replaced";
   EXPECT_TRUE(has_audio_backend(InputUri::Scheme::kAlsa));
   const auto source = open_audio_source(parse_input_uri("alsa:hw:1,0"), {}, clock);
   EXPECT_EQ(seen_target, "hw:1,0");
   EXPECT_EQ(source->describe(), "constant");
   EXPECT_EQ(source->read(3)->samples, std::vector<float>(3, 0.25f));
 
-  register_audio_backend(InputUri::Scheme::kAlsa, {});  // restore
+  register_audio_backend(InputUri::Scheme::kAlsa, {});  // remove it
   EXPECT_FALSE(has_audio_backend(InputUri::Scheme::kAlsa));
+  EXPECT_TRUE(throws_with<SourceError>(
+      [&] { open_audio_source(parse_input_uri("alsa:default"), {}, clock); },
+      "alsa: input is provided by the ALSA backend of sig-sound (not built in this build)"));
+  register_audio_backend(InputUri::Scheme::kAlsa, previous);  // restore the built-in
+  EXPECT_TRUE(has_audio_backend(InputUri::Scheme::kAlsa));
   EXPECT_TRUE(has_audio_backend(InputUri::Scheme::kFile)) << "built-ins are untouched";
 }
 
