@@ -4,3 +4,21 @@ add_subdirectory(sim_audio)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_video/CMakeLists.txt)
   add_subdirectory(sim_video)
 endif()
+# Localizations per second of the Audition localizer (audition/localization, issue 4).
+if(TARGET sigtrack_audition_localization)
+  add_executable(bench_audition_localize bench_audition_localize.cpp)
+  target_link_libraries(bench_audition_localize PRIVATE sigtrack::audition_localization
+    benchmark::benchmark)
+  sigtrack_project_target(bench_audition_localize)
+  set_target_properties(bench_audition_localize PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()
+# Real-time factor of the live simulator's audio source (sim/live), while that part is optional.
+if(TARGET sigtrack_sim_live AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_sim_live.cpp)
+  add_executable(bench_sim_live bench_sim_live.cpp)
+  target_link_libraries(bench_sim_live PRIVATE sigtrack::sim_live benchmark::benchmark)
+  target_compile_definitions(bench_sim_live PRIVATE
+    SIGTRACK_SCENES_DIR="${PROJECT_SOURCE_DIR}/config/scenes")
+  sigtrack_project_target(bench_sim_live)
+  set_target_properties(bench_sim_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

@@ -38,3 +38,37 @@ audition:
     belief_quieter_side: 0.35
   # "a list of 20-best directions with reliability factor ... for each harmonics"
   n_best_directions: 20
+  # Localization (issue 4, Processing step 5): which method scores the hypotheses above and
+  # which head model predicts their interaural phase.
+  localization:
+    # paper: Eqs. (1)-(3) and Table 1 (both papers). gcc_phat (ours, the well-known baseline the
+    # issue asks for): steered response of the phase-transformed cross-spectrum over the same
+    # hypotheses with the same head model.
+    method: paper
+    # The IPD P_h(theta, f) of each hypothesis. epipolar: the papers' auditory epipolar geometry,
+    # path difference r(theta + sin theta) (real heads delay low frequencies about 1.5 x more,
+    # Kuhn 1977); free_field: d sin theta; sphere (ours): exact rigid-sphere scattering (Duda &
+    # Martens 1998), phase and level per frequency; sofa (ours): measured HRTFs; calibration (ours):
+    # a table measured on the robot from a source at known directions.
+    head_model: epipolar
+    head_radius_m: 0.09          # ours: KEMAR's measured delays fit 9 cm (DATA.md)
+    speed_of_sound_m_s: 343      # air at about 20 C
+    microphone_distance_m: 0.18  # free_field only: the ears 2 x head_radius_m apart
+    # Eq. (2) divides by sqrt(s/n) (paper): several hypotheses saturate at belief 1 and the
+    # ranking falls back on d(theta). standard_deviation (ours) divides by sqrt(s): graded beliefs.
+    ipd_belief_spread: standard_error
+    # Eq. (1) averages the harmonics with weight 1/n (paper: equal). cross_magnitude (ours)
+    # weights each harmonic by the magnitude of its summed cross-spectrum (its energy).
+    ipd_weighting: equal
+    gcc_phat:
+      min_hz: 90                 # ours: the paper's peak band, so both methods see the same band
+      max_hz: 3000
+    sphere:
+      source_distance_m: 0       # ours: 0 = plane wave (far source), else a point source there
+      frequency_step_hz: 10      # ours: table step; linear interpolation errs < 1e-4 rad
+    sofa:
+      path: /usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa  # Debian libmysofa1 (DATA.md)
+      elevation_deg: 0           # the horizontal plane the hypotheses lie in
+      fft_size: 4096             # ours: 11.7 Hz bins at 48 kHz, longer than the 557-tap HRIRs
+    calibration:
+      path: ~                    # ours: a table file (format in measured_tables.hpp)

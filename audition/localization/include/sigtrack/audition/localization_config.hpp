@@ -1,0 +1,99 @@
+#pragma once
+// Settings of the localizer (paper 1 §4.1, paper 2 §3.1) with the papers' defaults, read from
+// the `audition` section of config/sound.yaml. Every number the localizer uses comes from here.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sigtrack/config/config.hpp"
+
+namespace sigtrack::audition {
+
+// Which localizer scores the hypotheses.
+enum class LocalizationMethod {
+  kPaper,    // Eqs. (1)-(3) and Table 1: IPD distance, IID side, Dempster-Shafer
+  kGccPhat,  // ours: the well-known baseline, a steered response of the phase-transformed
+             // cross-spectrum with the same head model
+};
+
+// Where the predicted interaural phase (and level) of each hypothesis comes from.
+enum class HeadModelKind {
+  kEpipolar,     // the papers' auditory epipolar geometry: path difference r(theta + sin theta)
+  kFreeField,    // two microphones in free field: path difference d sin theta
+  kSphere,       // exact scattering of a wave by a rigid sphere (Duda & Martens 1998)
+  kSofa,         // measured head-related transfer functions from a SOFA file
+  kCalibration,  // a table written by a calibration tool (calibration_file.hpp)
+};
+
+// The denominator of the z value in Eq. (2).
+enum class IpdBeliefSpread {
+  kStandardError,      // paper: sqrt(s / n); many hypotheses saturate at belief 1
+  kStandardDeviation,  // ours: sqrt(s), a graded belief
+};
+
+// How the harmonics are averaged in Eq. (1).
+enum class IpdWeighting {
+  kEqual,           // paper: 1 / n over the harmonics below the IPD limit
+  kCrossMagnitude,  // ours: each harmonic weighted by |sum of X_L conj(X_R)|, its energy
+};
+
+// Azimuth hypotheses: "every 5 degree discrete value in the range of +-90 degree".
+struct AzimuthGridConfig {
+  double min_deg = -90.0;
+  double max_deg = 90.0;
+  double step_deg = 5.0;
+  // min, min + step, ..., max.
+  std::vector<double> azimuths_deg() const;
+};
+
+// Table 1 in DESIGN.md's sign convention: positive I = the left ear is louder.
+struct IidBeliefConfig {
+  double min_hz = 1500.0;  // paper 2 (paper 1: 1200)
+  double max_hz = 3000.0;
+  double centre_half_width_deg = 30.0;
+  double belief_centre = 0.5;
+  double belief_louder_side = 0.65;
+  double belief_quieter_side = 0.35;
+};
+
+struct HeadModelConfig {
+  HeadModelKind kind = HeadModelKind::kEpipolar;
+  double radius_m = 0.09;  // DATA.md: KEMAR's measured delays fit r = 9 cm in r(theta+sin theta)
+  double speed_of_sound_m_s = 343.0;
+  double microphone_distance_m = 0.18;  // free field: two ears 2 r apart
+  // Rigid sphere: 0 = plane wave (far source), else a point source at this distance.
+  double sphere_source_distance_m = 0.0;
+  double sphere_frequency_step_hz = 10.0;
+  // SOFA: file, elevation of the horizontal plane used, FFT length of the HRIRs, and the rate
+  // libmysofa resamples them to (the audio rate).
+  std::filesystem::path sofa_path = "/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa";
+  double sofa_elevation_deg = 0.0;
+  int sofa_fft_size = 4096;
+  int sample_rate_hz = 48000;
+  std::filesystem::path calibration_path;  // required when kind == kCalibration
+};
+
+struct LocalizationConfig {
+  LocalizationMethod method = LocalizationMethod::kPaper;
+  AzimuthGridConfig azimuth;
+  double ipd_max_hz = 1500.0;  // paper 2; paper 1: 1200
+  IidBeliefConfig iid;
+  int n_best_directions = 20;
+  IpdBeliefSpread ipd_belief_spread = IpdBeliefSpread::kStandardError;
+  IpdWeighting ipd_weighting = IpdWeighting::kEqual;
+  double gcc_phat_min_hz = 90.0;  // ours: the band the paper's peaks come from
+  double gcc_phat_max_hz = 3000.0;
+  HeadModelConfig head;
+
+  // The highest frequency any part of the localizer asks a head model about.
+  double max_frequency_hz() const;
+};
+
+// Reads audition.{sample_rate_hz, azimuth, ipd, iid, n_best_directions, localization} from the
+// `audition` section; absent keys keep the defaults above. Throws config::ConfigError (file,
+// line, key) for a value out of range or inconsistent with another. Unknown keys are reported by
+// the document's check_all_keys_used(), as for every section.
+LocalizationConfig load_localization_config(const config::Section& audition);
+
+}  // namespace sigtrack::audition

@@ -1,0 +1,155 @@
+#include "sigtrack/audition/interaural_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "sigtrack/audition/measured_tables.hpp"
+#include "sigtrack/audition/rigid_sphere.hpp"
+
+namespace sigtrack::audition {
+
+double EpipolarModel::ipd_rad(double azimuth_deg, double frequency_hz) const {
+  return 2.0 * std::numbers::pi * frequency_hz * head_.itd_s(azimuth_deg);
+}
+
+std::string EpipolarModel::describe() const {
+  return "auditory epipolar geometry r(theta + sin theta), r = " +
+         std::to_string(head_.radius_m()) + " m";
+}
+
+FreeFieldModel::FreeFieldModel(double microphone_distance_m, double speed_of_sound_m_s)
+    : distance_m_(microphone_distance_m), speed_of_sound_m_s_(speed_of_sound_m_s) {
+  if (!(distance_m_ > 0.0) || !(speed_of_sound_m_s_ > 0.0)) {
+    throw std::invalid_argument("FreeFieldModel: distance and speed of sound must be > 0");
+  }
+}
+
+double FreeFieldModel::ipd_rad(double azimuth_deg, double frequency_hz) const {
+  const double itd_s =
+      distance_m_ * std::sin(geometry::deg_to_rad(azimuth_deg)) / speed_of_sound_m_s_;
+  return 2.0 * std::numbers::pi * frequency_hz * itd_s;
+}
+
+std::string FreeFieldModel::describe() const {
+  return "free-field pair d sin theta, d = " + std::to_string(distance_m_) + " m";
+}
+
+void InterauralTable::validate() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("interaural table: " + what);
+  };
+  if (azimuth_count < 1) fail("needs at least one azimuth");
+  if (azimuth_count > 1 && !(azimuth_step_deg > 0.0)) fail("azimuth step must be > 0");
+  if (frequency_count < 2) fail("needs at least two frequencies (0 Hz and one more)");
+  if (!(frequency_step_hz > 0.0)) fail("frequency step must be > 0");
+  const std::size_t n = index(azimuth_count, 0);
+  if (ipd_rad.size() != n || iid_db.size() != n) {
+    fail("expected " + std::to_string(n) + " values per quantity (" +
+         std::to_string(azimuth_count) + " azimuths x " + std::to_string(frequency_count) +
+         " frequencies), got " + std::to_string(ipd_rad.size()) + " IPD and " +
+         std::to_string(iid_db.size()) + " IID values");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(ipd_rad[i]) || !std::isfinite(iid_db[i])) fail("holds a non-finite value");
+  }
+}
+
+TabulatedModel::TabulatedModel(InterauralTable table) : table_(std::move(table)) {
+  table_.validate();
+}
+
+double TabulatedModel::lookup(const std::vector<double>& values, double azimuth_deg,
+                              double frequency_hz, bool phase) const {
+  const InterauralTable& t = table_;
+  // Azimuth: linear between the two neighbouring rows, clamped to the grid.
+  double ai = t.azimuth_count > 1 ? (azimuth_deg - t.azimuth_min_deg) / t.azimuth_step_deg : 0.0;
+  ai = std::clamp(ai, 0.0, static_cast<double>(t.azimuth_count - 1));
+  const int a0 = std::min(static_cast<int>(ai), std::max(t.azimuth_count - 2, 0));
+  const int a1 = std::min(a0 + 1, t.azimuth_count - 1);
+  const double aw = ai - a0;
+  // Frequency: linear between columns; above the table, see the header.
+  const double f = std::max(frequency_hz, 0.0);
+  const int last = t.frequency_count - 1;
+  auto at_frequency = [&](int row) {
+    if (f >= t.max_frequency_hz()) {
+      const double v = values[t.index(row, last)];
+      return phase ? v * f / t.max_frequency_hz() : v;
+    }
+    const double fi = f / t.frequency_step_hz;
+    const int k0 = std::min(static_cast<int>(fi), last - 1);
+    const double fw = fi - k0;
+    return (1.0 - fw) * values[t.index(row, k0)] + fw * values[t.index(row, k0 + 1)];
+  };
+  const double v0 = at_frequency(a0);
+  return a1 == a0 ? v0 : (1.0 - aw) * v0 + aw * at_frequency(a1);
+}
+
+double TabulatedModel::ipd_rad(double azimuth_deg, double frequency_hz) const {
+  return lookup(table_.ipd_rad, azimuth_deg, frequency_hz, true);
+}
+
+double TabulatedModel::iid_db(double azimuth_deg, double frequency_hz) const {
+  return lookup(table_.iid_db, azimuth_deg, frequency_hz, false);
+}
+
+InterauralTable tabulate(const InterauralModel& model, const AzimuthGridConfig& azimuth,
+                         double frequency_step_hz, double max_frequency_hz) {
+  if (!(frequency_step_hz > 0.0) || !(max_frequency_hz > 0.0)) {
+    throw std::invalid_argument("tabulate: frequency step and maximum must be > 0");
+  }
+  InterauralTable t;
+  const std::vector<double> azimuths = azimuth.azimuths_deg();
+  t.azimuth_min_deg = azimuth.min_deg;
+  t.azimuth_step_deg = azimuth.step_deg;
+  t.azimuth_count = static_cast<int>(azimuths.size());
+  t.frequency_step_hz = frequency_step_hz;
+  t.frequency_count = static_cast<int>(std::ceil(max_frequency_hz / frequency_step_hz)) + 1;
+  t.description = model.describe();
+  t.ipd_rad.resize(t.index(t.azimuth_count, 0));
+  t.iid_db.resize(t.ipd_rad.size());
+  for (int i = 0; i < t.azimuth_count; ++i) {
+    for (int k = 0; k < t.frequency_count; ++k) {
+      const double az = azimuths[static_cast<std::size_t>(i)];
+      t.ipd_rad[t.index(i, k)] = model.ipd_rad(az, t.frequency_hz(k));
+      t.iid_db[t.index(i, k)] = model.iid_db(az, t.frequency_hz(k));
+    }
+  }
+  return t;
+}
+
+std::shared_ptr<const InterauralModel> make_interaural_model(const LocalizationConfig& config) {
+  const HeadModelConfig& h = config.head;
+  switch (h.kind) {
+    case HeadModelKind::kEpipolar:
+      return std::make_shared<EpipolarModel>(geometry::HeadModel(h.radius_m, h.speed_of_sound_m_s));
+    case HeadModelKind::kFreeField:
+      return std::make_shared<FreeFieldModel>(h.microphone_distance_m, h.speed_of_sound_m_s);
+    case HeadModelKind::kSphere: {
+      const SphereHead head{h.radius_m, h.speed_of_sound_m_s, h.sphere_source_distance_m};
+      return std::make_shared<TabulatedModel>(tabulate_sphere(
+          head, config.azimuth, h.sphere_frequency_step_hz, config.max_frequency_hz()));
+    }
+    case HeadModelKind::kSofa:
+      return std::make_shared<TabulatedModel>(
+          tabulate_sofa(h.sofa_path, config.azimuth, h.sofa_elevation_deg, h.sample_rate_hz,
+                        h.sofa_fft_size, config.max_frequency_hz()));
+    case HeadModelKind::kCalibration: {
+      InterauralTable table = read_calibration_file(h.calibration_path);
+      // Above its last column a table only extrapolates: refuse one that stops short of the
+      // bands the localizer uses (one column of slack for rounding).
+      if (table.max_frequency_hz() + table.frequency_step_hz < config.max_frequency_hz()) {
+        throw std::runtime_error("calibration file '" + h.calibration_path.string() + "' reaches " +
+                                 std::to_string(table.max_frequency_hz()) +
+                                 " Hz; the IPD, IID and GCC-PHAT bands need " +
+                                 std::to_string(config.max_frequency_hz()) + " Hz");
+      }
+      return std::make_shared<TabulatedModel>(std::move(table));
+    }
+  }
+  throw std::logic_error("make_interaural_model: unknown head model");
+}
+
+}  // namespace sigtrack::audition
