@@ -129,8 +129,7 @@ using PathState = PropagationPath;
 
 class Geometry {
  public:
-  Geometry(const DirectionFn& direction_at, const RenderOptions& options)
-      : direction_at_(direction_at), options_(options) {
+  explicit Geometry(const RenderOptions& options) : options_(options) {
     if (options.room) {
       const auto& room = *options.room;
       images_ = enumerate_images(std::clamp(room.max_reflection_order, 0, 2));
@@ -141,19 +140,12 @@ class Geometry {
   }
   std::size_t path_count() const { return images_.size(); }
 
-  // All paths at time t.
-  void at(double t_s, std::vector<PathState>& out) const {
-    const double yaw =
-        options_.room && options_.room->head_yaw_deg_at ? options_.room->head_yaw_deg_at(t_s) : 0.0;
-    at(direction_at_(t_s), yaw, out);
-  }
-
   // All paths for a source relative to the head and the head's yaw in the room.
   void at(const SourceState& s, double yaw, std::vector<PathState>& out) const {
     out.resize(images_.size());
     const Vec3 v = head_vector(s);
     if (!options_.room) {
-      out[0] = state_of(v, 0.0, 0);
+      out[0] = state_of(v, 0);
       return;
     }
     const auto& room = *options_.room;
@@ -167,12 +159,12 @@ class Geometry {
         const auto ai = static_cast<std::size_t>(a);
         rel[ai] = 2.0 * im.n[ai] * room.size_m[ai] + im.sign[ai] * src[ai] - h[ai];
       }
-      out[i] = state_of(rotate_z({rel[0], rel[1], rel[2]}, -yaw), yaw, im.order);
+      out[i] = state_of(rotate_z({rel[0], rel[1], rel[2]}, -yaw), im.order);
     }
   }
 
  private:
-  PathState state_of(const Vec3& head_frame, double /*yaw*/, int order) const {
+  PathState state_of(const Vec3& head_frame, int order) const {
     const double r = std::sqrt(head_frame.x * head_frame.x + head_frame.y * head_frame.y +
                                head_frame.z * head_frame.z);
     PathState p{};
@@ -185,11 +177,15 @@ class Geometry {
     return p;
   }
 
-  const DirectionFn& direction_at_;
-  const RenderOptions& options_;
+  RenderOptions options_;
   std::vector<Image> images_;
   double reflection_{1.0};
 };
+
+// The head's yaw in the room at t (0 when anechoic or no yaw function is given).
+double head_yaw_at(const RenderOptions& options, double t_s) {
+  return options.room && options.room->head_yaw_deg_at ? options.room->head_yaw_deg_at(t_s) : 0.0;
+}
 
 // Band-limited fractional delay: a 16-tap Kaiser-windowed sinc (cutoff 0.9 x Nyquist, flat to
 // within 0.1 dB up to ~16 kHz) at 1024 fractional phases. Cheaper interpolators (linear,
@@ -341,8 +337,7 @@ DirectionFn sampled_direction(std::vector<double> times_s, std::vector<SourceSta
 
 std::vector<PropagationPath> propagation_paths(const SourceState& source, double head_yaw_deg,
                                                const RenderOptions& options) {
-  const DirectionFn unused;
-  const Geometry geometry(unused, options);
+  const Geometry geometry(options);
   std::vector<PropagationPath> out;
   geometry.at(source, head_yaw_deg, out);
   return out;
@@ -359,34 +354,48 @@ double sabine_absorption(const ShoeboxRoom& room) {
   return std::clamp(0.161 * volume / (surface * room.rt60_s), 0.0, 1.0);
 }
 
-StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& direction_at,
-                           const HrirSet& hrirs, const RenderOptions& options) {
-  if (!direction_at) throw std::invalid_argument("render_source: no direction function");
-  if (options.block_size < 16) throw std::invalid_argument("render_source: block_size < 16");
-  const int fs = hrirs.sample_rate_hz();
-  StereoSignal out;
-  out.sample_rate_hz = fs;
-  out.left.assign(mono.size(), 0.0F);
-  out.right.assign(mono.size(), 0.0F);
-  if (mono.empty()) return out;
-
-  const std::size_t block = options.block_size;
-  const std::size_t taps = hrirs.length();
-  // Overlap-save: each block's FFT holds the block and the taps - 1 samples before it.
-  RealFft fft(next_pow2(block + taps - 1));
-  const std::size_t n = fft.size();
-  const Geometry geometry(direction_at, options);
-  const std::size_t paths = geometry.path_count();
-
+struct BinauralStream::Impl {
   struct Path {
     std::vector<float> history;  // the last n samples of this path's delayed, scaled input
     Spectrum left_old, right_old;
-    double azimuth_deg = 0, elevation_deg = 0;
+    double azimuth_deg = 0, elevation_deg = 0;  // of the HRIR in left_old / right_old
   };
-  std::vector<Path> state(paths);
-  for (auto& p : state) p.history.assign(n, 0.0F);
 
-  auto hrir_spectra = [&](double az, double el, Spectrum& left, Spectrum& right) {
+  Impl(const std::vector<float>& mono_in, const HrirSet& hrirs_in, const RenderOptions& options_in,
+       const SourceState& at_start_in, double yaw_at_start, std::size_t start_sample)
+      : mono(mono_in),
+        hrirs(hrirs_in),
+        options(options_in),
+        fs(hrirs_in.sample_rate_hz()),
+        block(options_in.block_size),
+        // Overlap-save: each block's FFT holds the block and the taps - 1 samples before it.
+        fft(next_pow2(options_in.block_size + hrirs_in.length() - 1)),
+        geometry(options_in),
+        next(start_sample),
+        table(interpolation_table()) {
+    const std::size_t n = fft.size();
+    geometry.at(at_start_in, yaw_at_start, at_start);
+    state.resize(geometry.path_count());
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      Path& p = state[i];
+      p.history.assign(n, 0.0F);
+      p.azimuth_deg = at_start[i].azimuth_deg;
+      p.elevation_deg = at_start[i].elevation_deg;
+      hrir_spectra(p.azimuth_deg, p.elevation_deg, p.left_old, p.right_old);
+      if (start_sample == 0) continue;  // nothing before the input's first sample
+      // Joining a running scene: the history as if the path had been like this all along.
+      const double delay = at_start[i].delay_s * fs;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double index = static_cast<double>(start_sample) - static_cast<double>(n - j) - delay;
+        p.history[j] = static_cast<float>(at_start[i].gain * sample_at(mono, table, index));
+      }
+    }
+    y_old.resize(block);
+    y_new.resize(block);
+  }
+
+  void hrir_spectra(double az, double el, Spectrum& left, Spectrum& right) {
+    const std::size_t n = fft.size();
     const HrirPair h = hrirs.hrir(az, el);
     for (int ear = 0; ear < 2; ++ear) {
       const auto& ir = ear == 0 ? h.left : h.right;
@@ -395,26 +404,15 @@ StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& di
                 fft.time());
       fft.forward(ear == 0 ? left : right);
     }
-  };
-
-  std::vector<PathState> at_start;
-  std::vector<PathState> at_end;
-  geometry.at(0.0, at_start);
-  const std::vector<PathState> initial = at_start;
-  for (std::size_t i = 0; i < paths; ++i) {
-    state[i].azimuth_deg = at_start[i].azimuth_deg;
-    state[i].elevation_deg = at_start[i].elevation_deg;
-    hrir_spectra(at_start[i].azimuth_deg, at_start[i].elevation_deg, state[i].left_old,
-                 state[i].right_old);
   }
 
-  const std::vector<float>& table = interpolation_table();
-  Spectrum x_spec, left_new, right_new;
-  std::vector<float> y_old(block), y_new(block);
-  for (std::size_t n0 = 0; n0 < mono.size(); n0 += block) {
-    const std::size_t count = std::min(block, mono.size() - n0);
-    geometry.at(static_cast<double>(n0 + block) / fs, at_end);
-    for (std::size_t i = 0; i < paths; ++i) {
+  void render_block(const SourceState& source_at_end, double yaw_at_end, std::span<float> left,
+                    std::span<float> right) {
+    const std::size_t n = fft.size();
+    const std::size_t count = std::min({block, left.size(), right.size()});
+    const std::size_t n0 = next;
+    geometry.at(source_at_end, yaw_at_end, at_end);
+    for (std::size_t i = 0; i < state.size(); ++i) {
       Path& p = state[i];
       const PathState& a = at_start[i];
       const PathState& b = at_end[i];
@@ -441,11 +439,11 @@ StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& di
       const bool moved = turned > threshold;
       for (int ear = 0; ear < 2; ++ear) {
         Spectrum& old_spec = ear == 0 ? p.left_old : p.right_old;
-        auto& y = ear == 0 ? out.left : out.right;
+        std::span<float> y = ear == 0 ? left : right;
         fft.inverse_product(x_spec, old_spec);
         std::copy(fft.time() + (n - block), fft.time() + n, y_old.begin());
         if (!moved) {
-          for (std::size_t j = 0; j < count; ++j) y[n0 + j] += y_old[j];
+          for (std::size_t j = 0; j < count; ++j) y[j] += y_old[j];
           continue;
         }
         if (ear == 0) hrir_spectra(b.azimuth_deg, b.elevation_deg, left_new, right_new);
@@ -455,7 +453,7 @@ StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& di
         // block's start to the one at its end makes the response continuous in time.
         for (std::size_t j = 0; j < count; ++j) {
           const float w = static_cast<float>(j + 1) / static_cast<float>(block);
-          y[n0 + j] += (1.0F - w) * y_old[j] + w * y_new[j];
+          y[j] += (1.0F - w) * y_old[j] + w * y_new[j];
         }
       }
       if (moved) {
@@ -466,9 +464,88 @@ StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& di
       }
     }
     std::swap(at_start, at_end);
+    next += block;
   }
 
-  if (options.room) add_late_tail(mono, options, initial, fs, out);
+  const std::vector<float>& mono;
+  const HrirSet& hrirs;
+  RenderOptions options;
+  int fs;
+  std::size_t block;
+  RealFft fft;
+  Geometry geometry;
+  std::size_t next;
+  const std::vector<float>& table;
+  std::vector<Path> state;
+  std::vector<PathState> at_start, at_end;
+  Spectrum x_spec, left_new, right_new;
+  std::vector<float> y_old, y_new;
+};
+
+BinauralStream::BinauralStream(const std::vector<float>& mono, const HrirSet& hrirs,
+                               const RenderOptions& options, const SourceState& at_start,
+                               double head_yaw_deg_at_start, std::size_t start_sample) {
+  if (options.block_size < 16) throw std::invalid_argument("BinauralStream: block_size < 16");
+  impl_ =
+      std::make_unique<Impl>(mono, hrirs, options, at_start, head_yaw_deg_at_start, start_sample);
+}
+BinauralStream::~BinauralStream() = default;
+BinauralStream::BinauralStream(BinauralStream&&) noexcept = default;
+BinauralStream& BinauralStream::operator=(BinauralStream&&) noexcept = default;
+
+std::size_t BinauralStream::block_size() const { return impl_->block; }
+int BinauralStream::sample_rate_hz() const { return impl_->fs; }
+std::size_t BinauralStream::next_sample() const { return impl_->next; }
+
+void BinauralStream::render_block(const SourceState& at_end, double head_yaw_deg_at_end,
+                                  std::span<float> left, std::span<float> right) {
+  impl_->render_block(at_end, head_yaw_deg_at_end, left, right);
+}
+
+StereoSignal render_late_tail(const std::vector<float>& mono, const SourceState& at_start,
+                              double head_yaw_deg_at_start, int sample_rate_hz,
+                              const RenderOptions& options) {
+  StereoSignal out;
+  out.sample_rate_hz = sample_rate_hz;
+  out.left.assign(mono.size(), 0.0F);
+  out.right.assign(mono.size(), 0.0F);
+  if (!options.room || mono.empty()) return out;
+  std::vector<PathState> paths;
+  Geometry(options).at(at_start, head_yaw_deg_at_start, paths);
+  add_late_tail(mono, options, paths, sample_rate_hz, out);
+  return out;
+}
+
+StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& direction_at,
+                           const HrirSet& hrirs, const RenderOptions& options) {
+  if (!direction_at) throw std::invalid_argument("render_source: no direction function");
+  if (options.block_size < 16) throw std::invalid_argument("render_source: block_size < 16");
+  const int fs = hrirs.sample_rate_hz();
+  StereoSignal out;
+  out.sample_rate_hz = fs;
+  out.left.assign(mono.size(), 0.0F);
+  out.right.assign(mono.size(), 0.0F);
+  if (mono.empty()) return out;
+
+  const SourceState at_start = direction_at(0.0);
+  const double yaw_at_start = head_yaw_at(options, 0.0);
+  BinauralStream stream(mono, hrirs, options, at_start, yaw_at_start);
+  const std::size_t block = options.block_size;
+  for (std::size_t n0 = 0; n0 < mono.size(); n0 += block) {
+    const std::size_t count = std::min(block, mono.size() - n0);
+    const double t_end = static_cast<double>(n0 + block) / fs;
+    stream.render_block(direction_at(t_end), head_yaw_at(options, t_end),
+                        std::span<float>(out.left).subspan(n0, count),
+                        std::span<float>(out.right).subspan(n0, count));
+  }
+  if (options.room) {
+    // 0 + x is exact: the same bytes as convolving into `out` directly.
+    const StereoSignal tail = render_late_tail(mono, at_start, yaw_at_start, fs, options);
+    for (std::size_t i = 0; i < mono.size(); ++i) {
+      out.left[i] += tail.left[i];
+      out.right[i] += tail.right[i];
+    }
+  }
   return out;
 }
 

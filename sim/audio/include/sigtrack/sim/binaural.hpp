@@ -4,7 +4,9 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "sigtrack/sim/hrir.hpp"
@@ -72,12 +74,53 @@ struct PropagationPath {
 std::vector<PropagationPath> propagation_paths(const SourceState& source, double head_yaw_deg,
                                                const RenderOptions& options);
 
+// The streaming form of render_source (without the late tail, which does not depend on motion:
+// render_late_tail). Block n covers samples [n0, n0 + block_size) from the start sample on and is
+// rendered with the paths at the block's end, (n0 + block_size) / fs, and the input before that
+// end only, so a live caller can give the direction and head yaw when the block is due. Each
+// path's HRIR is crossfaded from the block's start to its end; delay and gain ramp linearly.
+class BinauralStream {
+ public:
+  // `mono` is the whole input at the HRIR set's rate; it must outlive the stream (as must
+  // `hrirs`). `at_start` and `head_yaw_deg_at_start` (ignored when anechoic) hold at
+  // `start_sample`. A stream started past 0 fills its history as if the source had been there
+  // all along, so it joins a running scene without an onset transient.
+  BinauralStream(const std::vector<float>& mono, const HrirSet& hrirs, const RenderOptions& options,
+                 const SourceState& at_start, double head_yaw_deg_at_start,
+                 std::size_t start_sample = 0);
+  ~BinauralStream();
+  BinauralStream(BinauralStream&&) noexcept;
+  BinauralStream& operator=(BinauralStream&&) noexcept;
+
+  std::size_t block_size() const;
+  int sample_rate_hz() const;
+  // First sample of the next block.
+  std::size_t next_sample() const;
+  // Renders the next block with the source at `at_end` and the head at `head_yaw_deg_at_end`
+  // (both at the block's end) and adds its first min(size, block_size) samples to each ear.
+  void render_block(const SourceState& at_end, double head_yaw_deg_at_end, std::span<float> left,
+                    std::span<float> right);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The late tail of one source (mono's length; all zero when anechoic or the room has none):
+// exponentially decaying noise from the last early path's arrival on, taken at the start
+// (a diffuse field does not follow the source). Seeded by options.seed.
+StereoSignal render_late_tail(const std::vector<float>& mono, const SourceState& at_start,
+                              double head_yaw_deg_at_start, int sample_rate_hz,
+                              const RenderOptions& options);
+
 // Renders one talker (direct path, image sources, late tail) plus background noise.
 // Output has the input's length and the HRIR set's sample rate (the input must be at that rate).
 StereoSignal render_binaural(const std::vector<float>& mono, const DirectionFn& direction_at,
                              const HrirSet& hrirs, const RenderOptions& options);
 
 // Same, without background noise: for summing several talkers before add_background_noise.
+// A loop of BinauralStream over the input with direction_at and room->head_yaw_deg_at at each
+// block's end, plus render_late_tail.
 StereoSignal render_source(const std::vector<float>& mono, const DirectionFn& direction_at,
                            const HrirSet& hrirs, const RenderOptions& options);
 
