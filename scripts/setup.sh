@@ -20,6 +20,8 @@ PACKAGES=(
   # real data used by tests (see ../shared/DATA.md)
   opencv-doc
   asterisk-core-sounds-en-wav asterisk-core-sounds-it-wav
+  # two more voices for paper 1's "four people talking in turn" scene (config/scenes/)
+  asterisk-core-sounds-fr-wav asterisk-core-sounds-ru-wav
 )
 
 missing=()

@@ -426,6 +426,10 @@ std::vector<SimEvent> simulate_events(const Scene& scene, const std::vector<Trut
   return events;
 }
 
+std::vector<SimEvent> simulate_events(const Scene& scene, const std::vector<TruthFrame>& truth) {
+  return simulate_events(scene, truth, scene.events, scene.seed);
+}
+
 std::vector<SimEvent> sorted_by_arrival(std::vector<SimEvent> events) {
   std::stable_sort(events.begin(), events.end(), [](const SimEvent& a, const SimEvent& b) {
     return a.arrival_time_ns < b.arrival_time_ns;

@@ -299,6 +299,8 @@ Scene read_scene(const config::ConfigDocument& doc, const SceneOptions& options)
   for (const auto& s : optional_list(root, "occluders")) {
     scene.occluders.push_back(read_occluder(s, scene.room));
   }
+  scene.events = options.event_defaults;
+  if (const auto events = root.optional_section("events")) read_event_noise(*events, scene.events);
   doc.check_all_keys_used();
   return scene;
 }

@@ -8,11 +8,17 @@
 // noise: the event level, for association and attention without the sensor nodes), and unless
 // --skip-video: DIR/camera.avi, DIR/stereo_left.avi, DIR/stereo_right.avi (MJPG, each with a
 // <video>.time.yaml frame-time sidecar) and DIR/disparity/NNNNNN.png (ground truth, 16 x px).
+//
+// The event level's settings: config/sim-events.yaml (in $SIGTRACK_CONFIG_DIR), then the scene's
+// own `events:` section, then an `events:` section of --config FILE and --events.x.y overrides.
+// --seed N replaces the scene's seed. The same scene, seed and options give the same bytes in
+// every file (the WAV has no PEAK chunk: libsndfile stamps it with the wall-clock time).
 #include <sndfile.h>
 
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/node/node_main.hpp"
@@ -32,6 +38,7 @@ struct Options {
   std::string out;
   int channels = 4;
   bool skip_video = false;
+  std::optional<std::uint64_t> seed;
 };
 
 void write_wav(const fs::path& path, const std::vector<float>& interleaved, int channels,
@@ -43,6 +50,8 @@ void write_wav(const fs::path& path, const std::vector<float>& interleaved, int 
   SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
   if (f == nullptr)
     throw std::runtime_error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
+  // A float WAV gets a PEAK chunk holding the time of writing: the same render would differ.
+  sf_command(f, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
   const auto frames =
       static_cast<sf_count_t>(interleaved.size() / static_cast<std::size_t>(channels));
   const auto written = sf_writef_float(f, interleaved.data(), frames);
@@ -70,13 +79,18 @@ void write_motor_log(const fs::path& path, const sim::Scene& scene) {
 }
 
 int run_render(node::NodeContext& ctx, const Options& o) {
-  ctx.check_params();
   if (o.channels != 2 && o.channels != 4)
     throw std::invalid_argument("--channels: expected 2 or 4");
   const auto t0 = std::chrono::steady_clock::now();
-  const auto scene = sim::load_scene(o.scene);
-  ctx.log().info("scene {}: {:.1f} s, {} people, head {}", o.scene, scene.duration_s,
-                 scene.people.size(),
+  sim::SceneOptions scene_options;
+  scene_options.event_defaults = sim::load_event_noise_file(sim::default_event_noise_file());
+  auto scene = sim::load_scene(o.scene, scene_options);
+  if (const auto events = ctx.params().optional_section("events"))
+    sim::read_event_noise(*events, scene.events);
+  ctx.check_params();
+  if (o.seed) scene.seed = *o.seed;
+  ctx.log().info("scene {}: {:.1f} s, seed {}, {} people, head {}", o.scene, scene.duration_s,
+                 scene.seed, scene.people.size(),
                  scene.robot.head_model == sim::HeadModelKind::kKemar ? "KEMAR" : "sphere");
   fs::create_directories(o.out);
   const fs::path out(o.out);
@@ -84,7 +98,7 @@ int run_render(node::NodeContext& ctx, const Options& o) {
   sim::write_truth_jsonl(out / "truth.jsonl", truth);
   write_motor_log(out / "motor.jsonl", scene);
   ctx.log().info("wrote {} truth frames and the body-yaw log", truth.size());
-  const auto events = sim::simulate_events(scene, truth, sim::EventNoise{}, scene.seed);
+  const auto events = sim::simulate_events(scene, truth);
   sim::write_event_log(out / "events.siglog", events);
   ctx.log().info("wrote {} event-level sensor events to events.siglog", events.size());
   const auto hrirs = sim::make_hrir_set(scene);
@@ -106,8 +120,9 @@ int run_render(node::NodeContext& ctx, const Options& o) {
       "time)",
       scene.duration_s, o.channels, o.skip_video ? "" : ", video, stereo", secs,
       scene.duration_s / secs);
-  std::cout << "out=" << out.string() << " duration_s=" << scene.duration_s
-            << " truth_frames=" << truth.size() << " render_s=" << secs << std::endl;
+  std::cout << "out=" << out.string() << " seed=" << scene.seed
+            << " duration_s=" << scene.duration_s << " truth_frames=" << truth.size()
+            << " render_s=" << secs << std::endl;
   return 0;
 }
 
@@ -131,6 +146,9 @@ int main(int argc, char** argv) {
     render->add_option("--out,-o", o.out, "Output folder")->required();
     render->add_option("--channels", o.channels, "2 (ears) or 4 (ears + inner body mics)")
         ->capture_default_str();
+    render->add_flag("--skip-video", o.skip_video,
+                     "Leave out the camera and stereo videos and the disparity images");
+    render->add_option("--seed", o.seed, "Seed of every random draw (default: the scene's)");
   };
   program.run = [&](node::NodeContext& ctx) { return run_render(ctx, o); };
   return node::run_node_main(argc, argv, program);

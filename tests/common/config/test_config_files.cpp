@@ -55,6 +55,8 @@ TEST(ConfigFiles, EveryNodeFileNamesOneOfTheEightNodesAndItsDeployment) {
   std::set<std::string> seen;
   for (const auto& file : yaml_files()) {
     if (is_deployment(file)) continue;
+    // The simulator's event-level settings are a tool's file, not a node's (sim/scene reads them).
+    if (file.stem() == "sim-events") continue;
     SCOPED_TRACE(file.string());
     const auto doc = load_config_file(file);
     const Section node = doc.root().section("node");

@@ -7,8 +7,7 @@
 
 #include <cmath>
 
-#include "../../support/child_process.hpp"
-#include "../../support/temp_dir.hpp"
+#include "../../support/scene_cache.hpp"
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/geometry/geometry.hpp"
 #include "sigtrack/sim/scene_audio.hpp"
@@ -141,24 +140,21 @@ TEST(SceneAudio, SameSeedSameSignal) {
 
 TEST(SigScene, RenderWritesAudioTruthAndBodyYaw) {
   ASSERT_TRUE(std::filesystem::exists(kVoice)) << "needs the Debian package alsa-utils";
-  sigtrack::testing::TempDir tmp("scene");
-  const auto scene_path = tmp.write("scene.yaml", scene_yaml(45.0, 20.0));
-  sigtrack::testing::ChildProcess p(
-      "sig-scene", {"render", scene_path.string(), "--out", (tmp / "out").string()}, tmp.path(),
-      "render");
-  ASSERT_EQ(p.wait(120s), 0) << p.err();
+  // Rendered once per sig-scene build and kept ($SIGTRACK_SCENE_CACHE, tests/support/scene_cache).
+  const auto render = sigtrack::testing::SceneCache::from_env().render_text(scene_yaml(45.0, 20.0));
+  const std::filesystem::path out = render.dir;
   SF_INFO info{};
-  SNDFILE* f = sf_open((tmp / "out/audio.wav").c_str(), SFM_READ, &info);
+  SNDFILE* f = sf_open((out / "audio.wav").c_str(), SFM_READ, &info);
   ASSERT_NE(f, nullptr);
   sf_close(f);
   EXPECT_EQ(info.channels, 4);
   EXPECT_EQ(info.samplerate, 48000);
   EXPECT_EQ(info.frames, 96000);
-  const auto truth = read_truth_jsonl(tmp / "out/truth.jsonl");
+  const auto truth = read_truth_jsonl(out / "truth.jsonl");
   ASSERT_EQ(truth.size(), 201u);  // every 10 ms over 2 s, both ends
   EXPECT_NEAR(truth[100].people[0].world_azimuth_deg, 45.0, 1e-6);
   EXPECT_NEAR(truth[100].people[0].body_azimuth_deg, 25.0, 1e-6);
-  auto motor = eventlog::open_log_reader((tmp / "out/motor.jsonl").string());
+  auto motor = eventlog::open_log_reader((out / "motor.jsonl").string());
   std::size_t n = 0;
   while (auto r = motor->next()) {
     auto m = eventlog::parse_event(*r);
@@ -168,18 +164,17 @@ TEST(SigScene, RenderWritesAudioTruthAndBodyYaw) {
   }
   EXPECT_EQ(n, 201u);
   // The event level: sensor events from the truth, readable, with the talker's sound events.
-  auto events = eventlog::open_log_reader((tmp / "out/events.siglog").string());
+  auto events = eventlog::open_log_reader((out / "events.siglog").string());
   std::size_t sound = 0;
   while (auto r = events->next()) sound += r->type == v1::SOUND_EVENT ? 1 : 0;
   EXPECT_FALSE(events->error().has_value());
   EXPECT_GT(sound, 0u);
   // Camera and stereo videos at the scene's frame rate (2 s at 30 fps), with their sidecars.
   for (const char* video : {"camera.avi", "stereo_left.avi", "stereo_right.avi"}) {
-    EXPECT_TRUE(std::filesystem::exists(tmp / "out" / video)) << video;
-    EXPECT_TRUE(std::filesystem::exists(tmp / "out" / (std::string(video) + ".time.yaml")))
-        << video;
+    EXPECT_TRUE(std::filesystem::exists(out / video)) << video;
+    EXPECT_TRUE(std::filesystem::exists(out / (std::string(video) + ".time.yaml"))) << video;
   }
-  EXPECT_TRUE(std::filesystem::exists(tmp / "out/disparity/000059.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "disparity/000059.png"));
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The scenes in config/scenes/ load, and they keep to the held-out-material rule: faces are ORL
+// Every scene in config/scenes/ loads, and keeps to the held-out-material rule: faces are ORL
 // images 6..10 (1..5 enrol), voice files start after the first 5 minutes of their voice.
 #include <gtest/gtest.h>
 #include <sndfile.h>
@@ -10,24 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "bundled_scenes.hpp"
 #include "sigtrack/sim/scene.hpp"
 
 namespace sigtrack::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path source_dir() {
-  const char* env = std::getenv("SIGTRACK_SOURCE_DIR");
-  return env != nullptr ? fs::path(env) : fs::path(SIGTRACK_TEST_SOURCE_DIR);
-}
-
-// The bundled scenes need the packaged voices and the shared ORL faces.
-bool have_media() {
-  return fs::is_directory("/usr/share/asterisk/sounds/it_IT_m_Carlo") &&
-         fs::is_directory("/usr/share/asterisk/sounds/en_US_f_Allison") &&
-         !default_data_dir().empty() && fs::is_directory(default_data_dir() / "data/orl_faces");
-}
+using testing::bundled_scene_names;
+using testing::bundled_scene_path;
 
 double duration_s(const fs::path& wav) {
   SF_INFO info{};
@@ -56,15 +47,12 @@ std::map<fs::path, double> enrolment_start_s(const fs::path& voice_dir) {
   return start;
 }
 
-class BundledScene : public ::testing::TestWithParam<const char*> {};
+class BundledScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledScene, LoadsAndUsesHeldOutMaterial) {
   // Missing data is a failure, never a skip (DATA.md): name what to install.
-  ASSERT_TRUE(have_media())
-      << "needs the Debian packages asterisk-core-sounds-en-wav and "
-         "asterisk-core-sounds-it-wav (scripts/setup.sh) and ../shared/data/orl_faces "
-         "(or SIG_DATA_DIR)";
-  const Scene s = load_scene(source_dir() / "config/scenes" / GetParam());
+  ASSERT_TRUE(testing::have_media()) << testing::kMissingMedia;
+  const Scene s = load_scene(bundled_scene_path(GetParam()));
   EXPECT_GT(s.duration_s, 0.0);
   for (const Person& p : s.people) {
     for (const auto& face : p.face_images) {
@@ -81,8 +69,22 @@ TEST_P(BundledScene, LoadsAndUsesHeldOutMaterial) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene,
-                         ::testing::Values("paper2-two-speakers.yaml", "empty-noisy-room.yaml"));
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::ValuesIn(bundled_scene_names()),
+                         [](const auto& param_info) {
+                           std::string name = fs::path(param_info.param).stem().string();
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+// The listing above found the scenes the issue asks for (an empty folder would test nothing).
+TEST(BundledScenes, TheIssuesScenesAreThere) {
+  const auto names = bundled_scene_names();
+  for (const char* expected :
+       {"paper2-two-speakers.yaml", "empty-noisy-room.yaml", "paper1-fig5-two-speakers.yaml",
+        "paper1-crossing-talkers.yaml", "paper1-unseen-talkers.yaml", "paper1-four-in-turn.yaml"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+}
 
 }  // namespace
 }  // namespace sigtrack::sim

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sigtrack/geometry/geometry.hpp"
+#include "sigtrack/sim/event_noise.hpp"
 
 namespace sigtrack::sim {
 
@@ -110,6 +111,9 @@ struct Scene {
   std::vector<Person> people;
   std::vector<YawKeyframe> body_yaw;  // empty: the body stays at robot.initial_yaw_deg
   std::vector<Occluder> occluders;
+  // The event level's settings for this scene: SceneOptions::event_defaults with the scene
+  // file's optional `events:` section read over them.
+  EventNoise events;
 };
 
 struct SceneOptions {
@@ -117,6 +121,9 @@ struct SceneOptions {
   std::filesystem::path data_dir;
   // Refuse face images and voice files that do not exist (off only for tests of the parser).
   bool check_files = true;
+  // What a scene's `events:` section overrides (a program reads config/sim-events.yaml into it:
+  // load_event_noise_file(default_event_noise_file())).
+  EventNoise event_defaults;
 };
 
 // $SIG_DATA_DIR if set, else <repo>/../shared when that folder exists, else empty.
