@@ -22,3 +22,23 @@ if(TARGET sigtrack_sim_live AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_sim_liv
   sigtrack_project_target(bench_sim_live)
   set_target_properties(bench_sim_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
+# Real-time factor of the Audition front end (audition/spectrum + audition/harmonics, issue 4).
+if(TARGET sigtrack_audition_harmonics)
+  add_executable(bench_audition_front bench_audition_front.cpp)
+  target_link_libraries(bench_audition_front PRIVATE sigtrack::audition_harmonics
+    sigtrack::sim_audio benchmark::benchmark)
+  sigtrack_project_target(bench_audition_front)
+  set_target_properties(bench_audition_front PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()
+# AuditionPipeline::process per block and the frame-to-event latency (audition/pipeline, issue 4).
+if(TARGET sigtrack_audition_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_audition_pipeline.cpp)
+  add_executable(bench_audition_pipeline bench_audition_pipeline.cpp)
+  target_link_libraries(bench_audition_pipeline PRIVATE sigtrack::audition_pipeline
+    sigtrack::sim_audio benchmark::benchmark)
+  target_compile_definitions(bench_audition_pipeline PRIVATE
+    SIGTRACK_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  sigtrack_project_target(bench_audition_pipeline)
+  set_target_properties(bench_audition_pipeline PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

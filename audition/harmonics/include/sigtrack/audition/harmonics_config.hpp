@@ -1,0 +1,96 @@
+#pragma once
+// The tunables of harmonic grouping, F0 tracking, the voiced-speech gate and separation
+// (issue 4, Processing 3-4). Defaults: the papers' where they give one, ours (with the reason)
+// otherwise. load_harmonics_config() reads them from the `audition` section of config/sound.yaml.
+
+#include "sigtrack/config/config.hpp"
+
+namespace sigtrack::audition {
+
+struct GroupingConfig {
+  // Both papers: F_n is an overtone of F0 within 0.06, "determined by trial and error"
+  // (audition.harmonicity_tolerance), measured to the NEAREST integer (see harmonics.hpp).
+  double harmonicity_tolerance = 0.06;
+  // Ours: the F0 range of speech (adult men from about 80 Hz, children up to about 400 Hz).
+  double f0_min_hz = 80.0;
+  double f0_max_hz = 400.0;
+  // Ours: a group needs 3 harmonics (2 peaks fit some F0 always; the voiced gate does the rest).
+  int min_harmonics = 3;
+  // Ours: harmonic numbers above this are not grouped (3 kHz / 80 Hz = 37).
+  int max_harmonic_number = 40;
+  // Ours: F0 candidates are each peak divided by 1..3 (a weak or filtered fundamental).
+  int max_subharmonic = 3;
+  // Ours: a candidate scores (harmonics found) - penalty * (harmonic slots missing between the
+  // band's lowest and its highest found): F0/2 finds the same peaks but misses every other slot.
+  double missing_harmonic_penalty = 0.5;
+  // Ours: a candidate within prior_tolerance (relative) of a prior F0 (a live track's) scores
+  // prior_bonus more: a voice keeps its F0 rather than flip an octave on one weak frame.
+  double prior_bonus = 1.0;
+  double prior_tolerance = 0.15;
+  // Ours: what a group must be besides min_harmonics peaks. Its score without the prior bonus
+  // is at least min_score (sparse fits like harmonics {3, 5, 8, 9} of some F0 are what an
+  // 85 ms window makes of the leftovers of a gliding voice), its lowest harmonic is at most
+  // max_lowest_harmonic (a voice's first harmonics are its strongest), and its F0 is at least
+  // min_f0_separation (relative) from the F0s of the frame's groups found before it (a voice
+  // gliding within the window splits its upper harmonics into a second, near-identical
+  // comb; two talkers closer than that are not separable at 11.7 Hz resolution anyway). A
+  // candidate that fails the last test is dropped together with its peaks.
+  double min_score = 2.0;
+  int max_lowest_harmonic = 3;
+  double min_f0_separation = 0.15;
+  // Ours: at most this many groups (talkers) per frame.
+  int max_groups = 4;
+  // The band's lower edge (audition.peaks.min_hz): slots below it are not "missing".
+  double band_min_hz = 90.0;
+};
+
+struct TrackingConfig {
+  // Ours: a group continues a track when its F0 is within 15 % of the track's last F0 (a fast
+  // glide of speech, 240 to 220 Hz in two 30 ms cycles, stays one track; an octave is 100 %).
+  double continuity_tolerance = 0.15;
+  // Ours: a track survives this many frames without a group (a weak frame mid-vowel).
+  int max_gap_frames = 2;
+  // Ours: the interaural evidence sums the track's frames of the last 240 ms (8 cycles of 30 ms):
+  // long enough to average reverberant phase noise, short enough for a walking talker.
+  double evidence_window_ms = 240.0;
+};
+
+// "reject groups that are not voiced speech (three random peaks fit some F0 within 0.06: gate on
+// onset, SNR and continuity)" (issue 4). A track is voiced when all three hold.
+struct VoicingConfig {
+  // Continuity (ours): at least 3 frames with a group (90 ms at 30 ms cycles; a syllable's
+  // voiced part is longer, a chance fit of noise peaks rarely lasts 3 frames).
+  int min_track_frames = 3;
+  // SNR (ours): the evidence window's harmonic power over the floor under it, at least 12 dB.
+  double min_snr_db = 12.0;
+  // Onset (ours): speech starts with a rise; the track's largest group rise over its first
+  // onset_frames frames (power over the same bins peaks.onset_lookback_ms earlier) >= 3 dB.
+  double onset_min_rise_db = 3.0;
+  int onset_frames = 3;
+};
+
+struct SeparationConfig {
+  // Ours: each harmonic keeps its peak bin +-2 bins (a Hann main lobe), so the inverse FFT of a
+  // group's peaks holds > 99 % of each partial's energy.
+  int half_width_bins = 2;
+};
+
+struct HarmonicsConfig {
+  GroupingConfig grouping;
+  TrackingConfig tracking;
+  VoicingConfig voicing;
+  SeparationConfig separation;
+};
+
+// Throws std::invalid_argument naming the field.
+void validate(const HarmonicsConfig& config);
+
+// Reads `audition`: harmonicity_tolerance, peaks.min_hz, harmonics.{f0_min_hz, f0_max_hz,
+// min_harmonics, max_harmonic_number, max_subharmonic, missing_harmonic_penalty, prior_bonus,
+// prior_tolerance, min_score, max_lowest_harmonic, min_f0_separation, max_groups},
+// tracks.{continuity_tolerance, max_gap_frames, evidence_window_ms}, voicing.{min_track_frames,
+// min_snr_db, onset_min_rise_db, onset_frames}, separation.{half_width_bins}. Absent keys keep
+// the defaults. Throws config::ConfigError at the offending key.
+HarmonicsConfig load_harmonics_config(const config::Section& audition);
+
+}  // namespace sigtrack::audition

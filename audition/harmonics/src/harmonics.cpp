@@ -1,0 +1,226 @@
+#include "sigtrack/audition/harmonics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+
+namespace sigtrack::audition {
+namespace {
+
+// Candidates closer than this (relative) are one candidate: their collections would coincide.
+constexpr double kSameCandidate = 0.002;
+// Candidates refined by least squares per group search: the best after one collection. The
+// refinement only moves F0 by a fraction of the tolerance, so the winner is among them.
+constexpr std::size_t kRefined = 8;
+// Least-squares refinement passes (each collects again with the refined F0).
+constexpr int kRefinePasses = 2;
+
+struct Collection {
+  double f0_hz = 0.0;
+  int count = 0;
+  int missing = 0;
+  double power = 0.0;
+  double score = 0.0;
+  bool valid = false;
+};
+
+class Grouper {
+ public:
+  Grouper(std::span<const SpectralPeak> peaks, const GroupingConfig& config)
+      : peaks_(peaks),
+        config_(config),
+        free_(peaks.size(), true),
+        slot_(static_cast<std::size_t>(config.max_harmonic_number) + 1, -1),
+        slot_distance_(slot_.size(), 0.0) {}
+
+  std::vector<HarmonicGroup> run(std::span<const double> prior_f0_hz) {
+    priors_ = prior_f0_hz;
+    std::vector<HarmonicGroup> groups;
+    std::vector<Collection> found;
+    // Each pass takes one comb's peaks; dropped duplicates also take a pass (bounded).
+    for (int pass = 0;
+         pass < 2 * config_.max_groups && static_cast<int>(groups.size()) < config_.max_groups;
+         ++pass) {
+      make_candidates(prior_f0_hz);
+      found.clear();
+      for (const double f0 : candidates_) {
+        Collection c = evaluate(f0);
+        if (c.valid) found.push_back(c);
+      }
+      if (found.empty()) break;
+      const std::size_t keep = std::min(kRefined, found.size());
+      std::partial_sort(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(keep),
+                        found.end(), better);
+      Collection best;
+      for (std::size_t i = 0; i < keep; ++i) {
+        const Collection c = refine(found[i].f0_hz);
+        if (c.valid && (!best.valid || better(c, best))) best = c;
+      }
+      if (!best.valid) break;
+      const bool duplicate = std::any_of(groups.begin(), groups.end(), [&](const HarmonicGroup& g) {
+        return std::abs(best.f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
+      });
+      HarmonicGroup group = take(best);  // a duplicate's peaks are taken too, and dropped
+      if (!duplicate) groups.push_back(std::move(group));
+    }
+    return groups;
+  }
+
+ private:
+  static bool better(const Collection& a, const Collection& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return a.power > b.power;
+  }
+
+  void make_candidates(std::span<const double> prior_f0_hz) {
+    candidates_.clear();
+    for (std::size_t i = 0; i < peaks_.size(); ++i) {
+      if (!free_[i]) continue;
+      for (int m = 1; m <= config_.max_subharmonic; ++m) {
+        const double f0 = peaks_[i].frequency_hz / m;
+        if (f0 >= config_.f0_min_hz && f0 <= config_.f0_max_hz) candidates_.push_back(f0);
+      }
+    }
+    for (const double f0 : prior_f0_hz) {
+      if (f0 >= config_.f0_min_hz && f0 <= config_.f0_max_hz) candidates_.push_back(f0);
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (out > 0 && candidates_[i] <= candidates_[out - 1] * (1.0 + kSameCandidate)) continue;
+      candidates_[out++] = candidates_[i];
+    }
+    candidates_.resize(out);
+  }
+
+  // Fills slot_ with the nearest free peak per harmonic number of f0; returns the count.
+  int fill_slots(double f0) {
+    std::fill(slot_.begin(), slot_.end(), -1);
+    const double tol = config_.harmonicity_tolerance;
+    const int max_n = config_.max_harmonic_number;
+    int count = 0;
+    for (std::size_t j = 0; j < peaks_.size(); ++j) {
+      if (!free_[j]) continue;
+      const NearestHarmonic h = nearest_harmonic(peaks_[j].frequency_hz / f0);
+      if (h.number > max_n) break;  // peaks ascend: every later one is above max_n too
+      if (h.number < 1 || h.distance > tol) continue;
+      const auto n = static_cast<std::size_t>(h.number);
+      if (slot_[n] < 0) {
+        ++count;
+      } else if (h.distance >= slot_distance_[n]) {
+        continue;
+      }
+      slot_[n] = static_cast<int>(j);
+      slot_distance_[n] = h.distance;
+    }
+    return count;
+  }
+
+  Collection evaluate(double f0) {
+    Collection c;
+    c.f0_hz = f0;
+    c.count = fill_slots(f0);
+    if (c.count < config_.min_harmonics) return c;
+    if (f0 < config_.f0_min_hz || f0 > config_.f0_max_hz) return c;
+    int highest = 0;
+    int lowest_found = 0;
+    for (std::size_t n = 1; n < slot_.size(); ++n) {
+      if (slot_[n] >= 0) {
+        highest = static_cast<int>(n);
+        if (lowest_found == 0) lowest_found = highest;
+        c.power += peaks_[static_cast<std::size_t>(slot_[n])].power;
+      }
+    }
+    if (lowest_found > config_.max_lowest_harmonic) return c;
+    // Slots from the lowest one in the band to the highest found that hold no peak.
+    const int lowest = std::max(1, static_cast<int>(std::ceil(config_.band_min_hz / f0)));
+    for (int n = lowest; n < highest; ++n) {
+      if (slot_[static_cast<std::size_t>(n)] < 0) ++c.missing;
+    }
+    c.score = c.count - config_.missing_harmonic_penalty * c.missing;
+    if (c.score < config_.min_score) return c;
+    for (const double prior : priors_) {
+      if (std::abs(f0 - prior) <= config_.prior_tolerance * prior) {
+        c.score += config_.prior_bonus;
+        break;
+      }
+    }
+    c.valid = true;
+    return c;
+  }
+
+  // Least squares over the collected peaks, f_n = n F0: F0 = sum n f_n / sum n^2.
+  double fitted_f0() const {
+    double num = 0.0;
+    double den = 0.0;
+    for (std::size_t n = 1; n < slot_.size(); ++n) {
+      if (slot_[n] < 0) continue;
+      const double dn = static_cast<double>(n);
+      num += dn * peaks_[static_cast<std::size_t>(slot_[n])].frequency_hz;
+      den += dn * dn;
+    }
+    return den > 0.0 ? num / den : 0.0;
+  }
+
+  Collection refine(double f0) {
+    Collection c = evaluate(f0);
+    for (int pass = 0; pass < kRefinePasses && c.count >= config_.min_harmonics; ++pass) {
+      const double fitted = fitted_f0();
+      if (std::abs(fitted - c.f0_hz) <= 1e-9 * c.f0_hz) break;
+      c = evaluate(fitted);
+    }
+    return c;
+  }
+
+  HarmonicGroup take(const Collection& c) {
+    evaluate(c.f0_hz);  // slot_ for the winner
+    HarmonicGroup group;
+    group.f0_hz = c.f0_hz;
+    group.score = c.score;
+    double before = 0.0;
+    for (std::size_t n = 1; n < slot_.size(); ++n) {
+      if (slot_[n] < 0) continue;
+      const auto j = static_cast<std::size_t>(slot_[n]);
+      free_[j] = false;
+      const SpectralPeak& p = peaks_[j];
+      group.harmonics.push_back({static_cast<int>(n), p});
+      group.power += p.power;
+      group.floor_power += p.floor_power;
+      before += p.power * std::pow(10.0, -p.rise_db / 10.0);
+    }
+    group.snr_db = 10.0 * std::log10(group.power / group.floor_power);
+    group.rise_db = 10.0 * std::log10(group.power / before);
+    return group;
+  }
+
+  std::span<const SpectralPeak> peaks_;
+  std::span<const double> priors_;
+  const GroupingConfig& config_;
+  std::vector<bool> free_;
+  std::vector<int> slot_;  // per harmonic number: index of the peak, -1 for none
+  std::vector<double> slot_distance_;
+  std::vector<double> candidates_;
+};
+
+}  // namespace
+
+NearestHarmonic nearest_harmonic(double ratio) {
+  const double n = std::round(ratio);
+  return {static_cast<int>(n), std::abs(ratio - n)};
+}
+
+std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
+                                           const GroupingConfig& config,
+                                           std::span<const double> prior_f0_hz) {
+  if (!(config.harmonicity_tolerance > 0.0 && config.harmonicity_tolerance < 0.5) ||
+      !(config.f0_min_hz > 0.0 && config.f0_min_hz < config.f0_max_hz) ||
+      config.min_harmonics < 1 || config.max_harmonic_number < 1 || config.max_subharmonic < 1 ||
+      config.max_groups < 0) {
+    throw std::invalid_argument("group_harmonics: bad GroupingConfig (see validate())");
+  }
+  Grouper grouper(peaks, config);
+  return grouper.run(prior_f0_hz);
+}
+
+}  // namespace sigtrack::audition
