@@ -7,16 +7,84 @@ node:
   status_interval_ms: 1000     # ours: how often the node reports its health
   deployment: deployment.yaml  # relative to this file
 
+# Where the sound comes from (`--input` on the command line wins over source.input).
+source:
+  # input: alsa:sigtrack_mics:CARD=1   # see config/alsa/asoundrc-dsnoop; or file:x.wav, sim:scene.yaml
+  channels: 2                  # 2 = the ears; 4 = ears + SIG's two inner body mics (motor-noise NLMS)
+  capture:                     # live ALSA capture only (common/include/sigtrack/sources/capture_config.hpp)
+    sample_bits: 16            # both papers: 16-bit; 32 for 24-bit converters
+    channel_map: [0, 1]        # device channels -> left ear, right ear[, inner left, inner right]
+    period_frames: 480         # ours: 10 ms periods
+    buffer_frames: 9600        # ours: 200 ms of slack before an overrun
+    read_timeout_ms: 1000      # ours: a silent device stops the node with an error, not a hang
+
 audition:
   sample_rate_hz: 48000        # both papers: "48 KHz and 16-bit quantization"
-  sample_bits: 16
   # Peaks: local maxima of the spectrum "between 90 Hz and 3 KHz" above a threshold that is
   # "automatically determined by the stable auditory conditions of the room" (an adaptive floor).
   peaks:
     min_hz: 90
     max_hz: 3000
-  # F_n is an overtone of F0 when |F_n/F0 - floor(F_n/F0)| <= 0.06, "determined by trial and error".
+    min_snr_db: 8              # ours: "more than the threshold", 8 dB over the adaptive floor
+    neighbourhood_bins: 1      # ours: a local maximum over +-1 bin
+    max_peaks: 80              # ours: the strongest per frame (bounds the grouping's cost)
+    onset_lookback_ms: 90      # ours: a peak's rise is against its bin this long before
+  # STFT (paper 1 §6: "we prefer frequency resolution over the time resolution"). Ours: 4096
+  # points = 85 ms frames, 11.7 Hz bins at 48 kHz. The hop is node.cycle_ms.
+  stft:
+    frame_size: 4096
+    window: hann               # hann | blackman
+  # The room's floor. Ours: the mean of noise-like frames (Hirsch & Ehrlicher 1995), a slow rise
+  # otherwise, capped at the 1.5 s minimum (Martin 2001) + 20 dB (audition/spectrum/noise_floor.hpp).
+  noise_floor:
+    time_constant_ms: 300
+    update_below_db: 7
+    rise_db_per_s: 5
+    min_window_ms: 1500
+    min_sub_windows: 5
+    min_smoothing_ms: 75
+    cap_above_min_db: 20
+    min_power: 1.0e-14
+  # The papers print |F_n/F0 - floor(F_n/F0)| <= 0.06 ("determined by trial and error"); we measure
+  # the distance to the NEAREST integer, since floor() rejects overtones just below a multiple.
   harmonicity_tolerance: 0.06
+  # Harmonic grouping (ours, audition/harmonics/harmonics.hpp): speech F0 range, a group needs 3
+  # harmonics, several groups (talkers) per frame.
+  harmonics:
+    f0_min_hz: 80
+    f0_max_hz: 400
+    min_harmonics: 3
+    max_harmonic_number: 40
+    max_subharmonic: 3
+    missing_harmonic_penalty: 0.5
+    prior_bonus: 1.0
+    prior_tolerance: 0.15
+    min_score: 2.0
+    max_lowest_harmonic: 3
+    min_f0_separation: 0.15
+    max_groups: 4
+  # F0 tracks (ours): a group continues a track within 15 % of its F0; the interaural evidence
+  # sums the track's last 240 ms (integrating over time, issue 4 step 5).
+  tracks:
+    continuity_tolerance: 0.15
+    max_gap_frames: 2
+    evidence_window_ms: 240
+  # The voiced-speech gate (ours): 3 frames, 12 dB over the floor, a 3 dB onset rise.
+  voicing:
+    min_track_frames: 3
+    min_snr_db: 12
+    onset_min_rise_db: 3
+    onset_frames: 3
+  separation:
+    half_width_bins: 2         # ours: a Hann main lobe, > 99 % of each partial's energy
+  # Active audition (issue 4 step 6): while the body turns the motor is loud in the mics.
+  motor_noise:
+    moving_above_deg_s: 1      # ours: a slower body makes no audible motor noise
+    state_timeout_ms: 500      # ours: 5 motor cycles (100 ms, both papers) without a state
+    nlms_taps: 32              # ours, 4 channels: NLMS per ear on the two inner mics
+    nlms_step: 0.02            # ours: ~70 ms time constant; misadjustment ~1 %
+    two_channel_margin_db: 6   # ours, 2 channels: a peak must beat the motor's spectrum by this
+    two_channel_time_constant_ms: 300
   # Direction candidates: "every 5 degree discrete value in the range of +-90 degree";
   # 0 = straight ahead, positive = to the robot's left (DESIGN.md, "Coordinates").
   azimuth:

@@ -10,11 +10,12 @@ sigtrack_add_area(sources
     audio_source.cpp
     sndfile_audio_source.cpp
     alsa_audio_source.cpp
+    capture_config.cpp
     video_source.cpp
     opencv_video_file_source.cpp
     image_folder_source.cpp
     stereo_source.cpp
     pair_source.cpp
-  DEPS sigtrack::clock ${OpenCV_LIBS}
+  DEPS sigtrack::clock sigtrack::config ${OpenCV_LIBS}
   PRIVATE_DEPS PkgConfig::SNDFILE PkgConfig::ALSA spdlog::spdlog yaml-cpp)
 target_include_directories(sigtrack_sources PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

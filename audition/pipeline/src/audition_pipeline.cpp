@@ -1,0 +1,327 @@
+#include "sigtrack/audition/audition_pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "sigtrack/audition/f0_tracks.hpp"
+#include "sigtrack/audition/localizer.hpp"
+#include "sigtrack/audition/peaks.hpp"
+#include "sigtrack/audition/separation.hpp"
+#include "sigtrack/audition/stft.hpp"
+
+namespace sigtrack::audition {
+
+AuditionConfig load_audition_config(const config::Section& audition, double cycle_ms,
+                                    const std::filesystem::path& /*config_dir*/) {
+  AuditionConfig c;
+  c.spectrum = load_spectrum_config(audition, cycle_ms);
+  c.harmonics = load_harmonics_config(audition);
+  c.localization = load_localization_config(audition);
+  if (const auto m = audition.optional_section("motor_noise")) {
+    c.motor_noise.moving_above_deg_s =
+        m->get_in_range<double>("moving_above_deg_s", c.motor_noise.moving_above_deg_s, 0.0, 1e3);
+    c.motor_noise.state_timeout_ms =
+        m->get_in_range<double>("state_timeout_ms", c.motor_noise.state_timeout_ms, 1.0, 1e5);
+    c.motor_noise.two_channel_margin_db = m->get_in_range<double>(
+        "two_channel_margin_db", c.motor_noise.two_channel_margin_db, 0.0, 60.0);
+    c.motor_noise.two_channel_time_constant_ms = m->get_in_range<double>(
+        "two_channel_time_constant_ms", c.motor_noise.two_channel_time_constant_ms, 1.0, 1e5);
+    auto& nl = c.motor_noise.canceller;
+    nl.taps = m->get_in_range<std::size_t>("nlms_taps", nl.taps, 1, 4096);
+    nl.step = m->get_in_range<double>("nlms_step", nl.step, 1e-6, 1.999);
+  }
+  return c;
+}
+
+struct AuditionPipeline::Impl {
+  AuditionConfig config;
+  sources::AudioFormat format;
+  Stft stft;
+  PeakDetector peaks;
+  HarmonicTracker tracker;
+  std::unique_ptr<Localizer> localizer;
+  bool gcc_phat = false;
+  std::optional<MotorNoiseCanceller> canceller;
+  std::optional<HarmonicSeparator> separator;
+  AuditionStats stats;
+
+  // Motor states: (capture time, |yaw rate|), ascending; a few seconds kept.
+  std::deque<std::pair<clock::Nanos, double>> motor;
+
+  // Two-channel motor-noise suppression: the mean power per bin while the motor runs.
+  std::vector<double> motor_psd;
+  bool motor_psd_valid = false;
+  double motor_psd_beta = 0.0;
+
+  // GCC-PHAT baseline: the full-band cross-spectra of the recent frames, summed.
+  int gcc_first_bin = 0, gcc_last_bin = -1;
+  std::deque<std::vector<InterauralBin>> gcc_frames;
+  std::size_t gcc_window_frames = 1;
+
+  PeakFrame peak_frame;
+  std::vector<float> ears;
+  std::vector<SeparatedTrack> finished_tracks;
+  std::map<std::uint64_t, SeparatedTrack> open_tracks;
+
+  Impl(const AuditionConfig& c, const sources::AudioFormat& f)
+      : config(with_channels(c)),
+        format(f),
+        stft(config.spectrum.stft),
+        peaks(config.spectrum),
+        tracker(config.harmonics, stft.frame_period_s()),
+        localizer(make_localizer(config.localization)),
+        gcc_phat(config.localization.method == LocalizationMethod::kGccPhat) {
+    if (f.channels != 2 && f.channels != 4)
+      throw std::invalid_argument(fmt::format(
+          "sig-sound takes 2 channels (left, right ear) or 4 (ears + inner body microphones), "
+          "not {}",
+          f.channels));
+    if (f.sample_rate_hz != config.spectrum.stft.sample_rate_hz)
+      throw std::invalid_argument(fmt::format(
+          "the input is at {} Hz; audition.sample_rate_hz expects {} Hz (resample the recording, "
+          "or set --audition.sample_rate_hz {})",
+          f.sample_rate_hz, config.spectrum.stft.sample_rate_hz, f.sample_rate_hz));
+    if (f.channels == 4) canceller.emplace(config.motor_noise.canceller);
+    const double hop_s = stft.frame_period_s();
+    motor_psd_beta =
+        1.0 - std::exp(-hop_s / (config.motor_noise.two_channel_time_constant_ms / 1e3));
+    const double bin_hz = stft.bin_hz();
+    gcc_first_bin = std::max(1, static_cast<int>(std::ceil(config.localization.gcc_phat_min_hz / bin_hz)));
+    gcc_last_bin = std::min(stft.bins() - 1,
+                            static_cast<int>(std::floor(config.localization.gcc_phat_max_hz / bin_hz)));
+    gcc_window_frames = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::lround(config.harmonics.tracking.evidence_window_ms /
+                                                 (hop_s * 1e3))));
+  }
+
+  static AuditionConfig with_channels(AuditionConfig c) {
+    c.spectrum.stft.channels = 2;  // the STFT sees the ears (cleaned, with 4 channels)
+    return c;
+  }
+
+  bool moving_at(clock::Nanos t) const {
+    // The newest motor state at or before t, if recent enough, says whether the body turns.
+    const auto timeout = static_cast<clock::Nanos>(config.motor_noise.state_timeout_ms * 1e6);
+    const auto it = std::upper_bound(motor.begin(), motor.end(), t,
+                                     [](clock::Nanos v, const auto& s) { return v < s.first; });
+    if (it == motor.begin()) {
+      // No state before t: a state shortly after still tells (the network delivers late).
+      if (it != motor.end() && it->first - t <= timeout)
+        return it->second > config.motor_noise.moving_above_deg_s;
+      return false;
+    }
+    const auto& s = *std::prev(it);
+    if (t - s.first > timeout) return false;
+    bool moving = s.second > config.motor_noise.moving_above_deg_s;
+    // A body that starts or stops between two states: count the frame as moving if either is.
+    if (it != motor.end() && it->first - t <= timeout)
+      moving = moving || it->second > config.motor_noise.moving_above_deg_s;
+    return moving;
+  }
+
+  // Two channels: while the body turns, learn the motor's spectrum and drop the peaks it
+  // explains (issue 4, step 6: "suppress the bins/frames it dominates").
+  void suppress_motor_peaks(const StftFrame& frame) {
+    const int bins = frame.bins;
+    if (motor_psd.size() != static_cast<std::size_t>(bins)) motor_psd.assign(bins, 0.0);
+    const auto l = frame.channel(0);
+    const auto r = frame.channel(1);
+    const double update_below = std::pow(10.0, config.motor_noise.two_channel_margin_db / 10.0);
+    for (int k = 0; k < bins; ++k) {
+      const double p = 0.5 * (std::norm(l[static_cast<std::size_t>(k)]) +
+                              std::norm(r[static_cast<std::size_t>(k)]));
+      auto& m = motor_psd[static_cast<std::size_t>(k)];
+      if (!motor_psd_valid)
+        m = p;
+      else if (p < m * update_below)  // speech peaks over the motor do not raise its estimate
+        m += motor_psd_beta * (p - m);
+      else
+        m *= 1.0 + motor_psd_beta;  // a louder motor is still learned, slowly
+    }
+    motor_psd_valid = true;
+    const double margin = update_below;
+    std::erase_if(peak_frame.peaks, [&](const SpectralPeak& pk) {
+      return pk.power < margin * motor_psd[static_cast<std::size_t>(pk.bin)];
+    });
+  }
+
+  std::vector<InterauralBin> gcc_bins(const StftFrame& frame) {
+    std::vector<InterauralBin> now;
+    now.reserve(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1));
+    const auto l = frame.channel(0);
+    const auto r = frame.channel(1);
+    for (int k = gcc_first_bin; k <= gcc_last_bin; ++k) {
+      const std::complex<double> xl = l[static_cast<std::size_t>(k)];
+      const std::complex<double> xr = r[static_cast<std::size_t>(k)];
+      InterauralBin b;
+      b.frequency_hz = k * stft.bin_hz();
+      b.cross = xl * std::conj(xr);
+      b.power_left = std::norm(xl);
+      b.power_right = std::norm(xr);
+      b.frames = 1;
+      now.push_back(b);
+    }
+    gcc_frames.push_back(std::move(now));
+    while (gcc_frames.size() > gcc_window_frames) gcc_frames.pop_front();
+    std::vector<InterauralBin> sum = gcc_frames.front();
+    for (std::size_t f = 1; f < gcc_frames.size(); ++f)
+      for (std::size_t i = 0; i < sum.size(); ++i) accumulate(sum[i], gcc_frames[f][i]);
+    return sum;
+  }
+
+  void on_frame(const StftFrame& frame, std::vector<v1::SoundEvent>& events) {
+    ++stats.frames;
+    peaks.process(frame, peak_frame);
+    const bool moving = moving_at(frame.centre_time_ns);
+    if (moving) {
+      ++stats.motor_frames;
+      if (!canceller) suppress_motor_peaks(frame);
+    }
+    const auto updates = tracker.process(peak_frame);
+    std::vector<InterauralBin> full_band;
+    if (gcc_phat && !updates.empty()) full_band = gcc_bins(frame);
+    std::vector<F0TrackUpdate> voiced;
+    std::uint32_t group_index = 0;
+    for (const auto& u : updates) {
+      ++stats.groups;
+      if (!u.voiced) {
+        ++stats.rejected_groups;
+        continue;
+      }
+      voiced.push_back(u);
+      const LocalizationResult loc =
+          gcc_phat ? localizer->localize(full_band) : localizer->localize(u.evidence);
+      if (loc.n_best.empty()) continue;
+      v1::SoundEvent e;
+      auto* h = e.mutable_header();
+      // Stamped with the capture time of the frame's first sample (the issue: "stamped with the
+      // capture time of its frame"); the node turns it into the master time base.
+      h->set_capture_time_ns(frame.capture_time_ns);
+      h->set_local_capture_time_ns(frame.capture_time_ns);
+      e.set_f0_hz(u.group.f0_hz);
+      for (const auto& g : u.group.harmonics) {
+        auto* p = e.add_peaks();
+        p->set_frequency_hz(g.peak.frequency_hz);
+        p->set_power_db(10.0 * std::log10(std::max(g.peak.power, 1e-30)));
+        p->set_ipd_rad(std::arg(g.peak.left * std::conj(g.peak.right)));
+        p->set_iid_db(10.0 * std::log10(std::max(std::norm(g.peak.left), 1e-30) /
+                                        std::max(std::norm(g.peak.right), 1e-30)));
+        p->set_harmonic_number(static_cast<std::uint32_t>(g.harmonic_number));
+      }
+      for (const auto& d : loc.n_best) {
+        auto* c = e.add_candidates();
+        c->set_azimuth_deg(d.azimuth_deg);
+        c->set_belief(d.belief);
+      }
+      e.set_group_id(group_index++);
+      e.set_frame_duration_ms(1e3 * config.spectrum.stft.frame_size / format.sample_rate_hz);
+      e.set_power_db(10.0 * std::log10(std::max(u.group.power, 1e-30)));
+      e.set_motor_noise(moving);
+      e.set_track_id(u.track_id);
+      e.set_snr_db(u.snr_db);
+      e.set_onset_time_ns(u.onset_time_ns);
+      events.push_back(std::move(e));
+      ++stats.events;
+    }
+    if (separator) {
+      for (auto& chunk : separator->process(frame, voiced)) add_chunk(std::move(chunk));
+    }
+  }
+
+  void add_chunk(SeparatedChunk chunk) {
+    auto [it, fresh] = open_tracks.try_emplace(chunk.track_id);
+    auto& t = it->second;
+    if (fresh) {
+      t.track_id = chunk.track_id;
+      t.start_time_ns = chunk.capture_time_ns;
+    }
+    t.samples.insert(t.samples.end(), chunk.samples.begin(), chunk.samples.end());
+    if (chunk.last) {
+      finished_tracks.push_back(std::move(t));
+      open_tracks.erase(it);
+    }
+  }
+};
+
+AuditionPipeline::AuditionPipeline(const AuditionConfig& config,
+                                   const sources::AudioFormat& format)
+    : impl_(std::make_unique<Impl>(config, format)) {}
+
+AuditionPipeline::~AuditionPipeline() = default;
+
+void AuditionPipeline::on_motor_state(clock::Nanos capture_time_ns, double velocity_deg_s) {
+  auto& m = impl_->motor;
+  const std::pair<clock::Nanos, double> s{capture_time_ns, std::abs(velocity_deg_s)};
+  if (m.empty() || m.back().first <= capture_time_ns)
+    m.push_back(s);
+  else
+    m.insert(std::upper_bound(m.begin(), m.end(), s,
+                              [](const auto& a, const auto& b) { return a.first < b.first; }),
+             s);
+  // Keep what the frames still to come can ask about: a few seconds behind the newest.
+  const auto keep = static_cast<clock::Nanos>(5e9);
+  while (m.size() > 2 && m.back().first - m.front().first > keep) m.pop_front();
+}
+
+void AuditionPipeline::process(const sources::AudioBlock& block,
+                               std::vector<v1::SoundEvent>& events) {
+  auto& d = *impl_;
+  if (block.format != d.format)
+    throw std::invalid_argument(fmt::format(
+        "audio block of {} Hz, {} channels; the pipeline was made for {} Hz, {} channels",
+        block.format.sample_rate_hz, block.format.channels, d.format.sample_rate_hz,
+        d.format.channels));
+  const std::size_t frames = block.frames();
+  std::span<const float> ears(block.samples);
+  if (d.canceller) {
+    // Adapt while the body turns (at the block's middle; blocks are one hop long).
+    const auto mid = block.capture_time_ns +
+                     sources::frame_offset_ns(frames / 2, block.format.sample_rate_hz);
+    d.ears.resize(2 * frames);
+    d.canceller->process(block.samples.data(), frames, d.moving_at(mid), d.ears.data());
+    ears = d.ears;
+  }
+  d.stft.push(block.capture_time_ns, ears,
+              [&](const StftFrame& frame) { d.on_frame(frame, events); });
+}
+
+void AuditionPipeline::enable_separation(bool on) {
+  if (on && !impl_->separator)
+    impl_->separator.emplace(impl_->stft, impl_->config.harmonics.separation);
+  if (!on) impl_->separator.reset();
+}
+
+std::vector<AuditionPipeline::SeparatedTrack> AuditionPipeline::take_separated(bool all) {
+  auto& d = *impl_;
+  if (all && d.separator) {
+    for (auto& chunk : d.separator->flush()) d.add_chunk(std::move(chunk));
+    for (auto& [id, t] : d.open_tracks) d.finished_tracks.push_back(std::move(t));
+    d.open_tracks.clear();
+  }
+  std::vector<SeparatedTrack> out;
+  out.swap(d.finished_tracks);
+  return out;
+}
+
+const AuditionStats& AuditionPipeline::stats() const { return impl_->stats; }
+int AuditionPipeline::frame_samples() const { return impl_->config.spectrum.stft.frame_size; }
+int AuditionPipeline::hop_samples() const { return impl_->config.spectrum.stft.hop_size; }
+
+std::string AuditionPipeline::describe() const {
+  const auto& c = impl_->config;
+  return fmt::format(
+      "frame {} samples, hop {} ({:.1f} ms), {} localizer, head model {}, {} channels{}",
+      c.spectrum.stft.frame_size, c.spectrum.stft.hop_size,
+      1e3 * c.spectrum.stft.hop_size / c.spectrum.stft.sample_rate_hz,
+      impl_->gcc_phat ? "GCC-PHAT" : "paper (IPD+IID, Dempster-Shafer)",
+      make_interaural_model(c.localization)->describe(), impl_->format.channels,
+      impl_->canceller ? ", NLMS motor-noise cancellation" : ", two-channel motor-noise suppression");
+}
+
+}  // namespace sigtrack::audition
