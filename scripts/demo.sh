@@ -3,7 +3,9 @@
 # there, and runs a short loopback round trip over real TCP: sig-probe publishes events as the
 # "sound" node, sig-bag records them, and the recording is summarised and printed as JSON lines.
 # Then it renders the bundled default scene (sig-scene) and scores its event-level sound events
-# against the scene's truth (sig-score). Output: out/demo/ (run.siglog, run.jsonl, scene/, logs).
+# against the scene's truth (sig-score), runs sig-sound in batch mode on the scene's microphone
+# signals and scores its sound events the same way.
+# Output: out/demo/ (run.siglog, run.jsonl, scene/, logs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -49,6 +51,14 @@ ls "$out/scene" | sed 's/^/    /'
 echo "  the simulated sound events scored against the scene's truth (sig-score --kind sound):"
 build/bin/sig-score --truth "$out/scene/truth.jsonl" --events "$out/scene/events.siglog" --kind sound \
   --json "$out/scene/score-sound.json" 2>"$out/score.log" | sed 's/^/    /'
+echo
+echo "== sig-sound (batch mode) on the scene's microphones -> $out/scene/sound.jsonl"
+build/bin/sig-sound --input "$out/scene/audio.wav" --motor-log "$out/scene/motor.jsonl" \
+  --events-out "$out/scene/sound.jsonl" 2>"$out/sound.log"
+tail -n 1 "$out/sound.log" | sed 's/^.*\] info /  /'
+echo "  its sound events scored against the scene's truth (sig-score --kind sound):"
+build/bin/sig-score --truth "$out/scene/truth.jsonl" --events "$out/scene/sound.jsonl" --kind sound \
+  --json "$out/scene/score-sig-sound.json" 2>>"$out/score.log" | sed 's/^/    /'
 echo
 echo "Logs and recordings are in $out/. The full demo (all eight nodes on the bundled scene) comes"
 echo "with the system issue; see README.md, 'Where the project stands'."
