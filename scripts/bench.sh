@@ -4,6 +4,9 @@
 #   bash scripts/bench.sh transport  loopback throughput and latency (two processes)
 #   bash scripts/bench.sh clock      clock-sync error under 0-20 ms jitter
 #   bash scripts/bench.sh sim        scene rendering speed (x real time, one core)
+#   bash scripts/bench.sh sound      sig-sound batch mode: real-time factor on 60 s of two talkers
+#                                    (one core), and bench_audition_pipeline (per-block cost,
+#                                    frame-to-event latency p50/p99)
 # Throughput: one publisher process pinned to CPU 0, one subscriber pinned to CPU 1, ~100-byte
 # events, as fast as the publisher can go. Latency: the same pair at 10 000 events/s; latency is
 # the subscriber's receive time minus the publisher's capture stamp (same host, same monotonic clock).
@@ -57,4 +60,83 @@ if [ "$what" = all ] || [ "$what" = sim ]; then
   tmp=$(mktemp -d)
   "$BUILD/bin/sig-scene" render config/scenes/paper2-two-speakers.yaml --out "$tmp" --log-level warn
   rm -rf "$tmp"
+fi
+if [ "$what" = all ] || [ "$what" = sound ]; then
+  # 60 s of 48 kHz stereo, two talkers speaking at once most of the time (KEMAR, RT60 0.2 s),
+  # rendered once by sig-scene and reused while sig-scene is older than the render.
+  if [ ! -x "$BUILD/bin/sig-sound" ] || [ ! -x "$BUILD/bin/sig-scene" ]; then
+    cmake --build "$BUILD" --target sig-sound sig-scene -j "$(nproc)"
+  fi
+  cache="$BUILD/bench-cache/sound-60s"
+  wav="$cache/render/audio.wav"
+  if [ ! -f "$wav" ] || [ "$BUILD/bin/sig-scene" -nt "$wav" ]; then
+    rm -rf "$cache"
+    mkdir -p "$cache"
+    voices=/usr/share/asterisk/sounds
+    cat >"$cache/scene.yaml" <<EOF
+# bench.sh sound: two talkers at -40 and +30 deg talking together for most of 60 s.
+duration_s: 60
+seed: 4
+room: {size_m: [6.0, 5.0, 2.7], rt60_s: 0.2, noise_level_db: 35}
+robot:
+  position_m: [1.0, 2.5]
+  head_height_m: 1.2
+  yaw_limits_deg: [-90, 90]
+  initial_yaw_deg: 0
+  head: {model: kemar, sphere_radius_m: 0.09}
+  mics:
+    left_ear: [0.0, 0.09, 0.0]
+    right_ear: [0.0, -0.09, 0.0]
+    inner_left: [-0.04, 0.05, -0.02]
+    inner_right: [-0.04, -0.05, -0.02]
+  camera: {width_px: 640, height_px: 480, hfov_deg: 60, fps: 30}
+  stereo: {baseline_m: 0.12}
+people:
+  - name: a
+    face_images: [\$SIG_DATA_DIR/data/orl_faces/s5/6.pgm]
+    voice: [$voices/en_US_f_Allison/demo-instruct.wav, $voices/en_US_f_Allison/priv-callee-options.wav]
+    face_width_m: 0.16
+    f0_hz: 200
+    trajectory: [{t_s: 0.0, x_m: 2.532, y_m: 1.214}]   # -40 deg, 2 m
+    speaking: [{start_s: 0.5, end_s: 29.5}, {start_s: 30.0, end_s: 59.5}]
+    looking_away: []
+    arm_out: []
+  - name: b
+    face_images: [\$SIG_DATA_DIR/data/orl_faces/s12/6.pgm]
+    voice: [$voices/it_IT_m_Carlo/demo-instruct.wav, $voices/it_IT_m_Carlo/priv-callee-options.wav]
+    face_width_m: 0.15
+    f0_hz: 110
+    trajectory: [{t_s: 0.0, x_m: 2.732, y_m: 3.500}]   # +30 deg, 2 m
+    speaking: [{start_s: 1.0, end_s: 20.0}, {start_s: 20.5, end_s: 59.0}]
+    looking_away: []
+    arm_out: []
+body_yaw: [{t_s: 0.0, yaw_deg: 0}, {t_s: 60.0, yaw_deg: 0}]
+occluders: []
+EOF
+    echo "== sound: rendering the 60 s two-talker scene once (sig-scene, kept in $cache)"
+    "$BUILD/bin/sig-scene" render "$cache/scene.yaml" --out "$cache/render" --channels 2 \
+      --skip-video --log-level warn
+  fi
+  echo "== sound: sig-sound --pace fast --events-out on 60 s of 48 kHz stereo, two talkers, one core (CPU 0)"
+  echo "   (wall: the whole process, start-up included; loop: sig-sound's own figure for reading,"
+  echo "   processing and writing, from its last log line)"
+  tmp=$(mktemp -d)
+  for run in "paper epipolar jsonl" "paper sphere jsonl" "paper sphere siglog" "paper sofa jsonl" \
+             "gcc_phat sphere jsonl" "gcc_phat sofa jsonl"; do
+    set -- $run
+    start=$(date +%s.%N)
+    pin 0 "$BUILD/bin/sig-sound" --input "$wav" --pace fast --events-out "$tmp/ev.$3" \
+      --audition.localization.method "$1" --audition.localization.head_model "$2" \
+      --log-level info 2>"$tmp/log"
+    end=$(date +%s.%N)
+    loop=$(grep "end of input" "$tmp/log" | sed -n 's/.* \([0-9]*\)x real time.*/\1/p')
+    events=$(grep "end of input" "$tmp/log" | sed -n 's/.* \([0-9]*\) sound events.*/\1/p')
+    awk -v a="$start" -v b="$end" -v n="$events" -v m="$1/$2 -> .$3" -v l="$loop" 'BEGIN {
+      w = b - a; printf "  %-24s %5.2f s wall: %4.0fx real time (loop: %sx), %d events\n", m, w, 60 / w, l, n }'
+  done
+  rm -rf "$tmp"
+  if [ -x "$BUILD/bench/bench_audition_pipeline" ]; then
+    echo "== sound: AuditionPipeline::process per block and frame-to-event latency, one core (CPU 0)"
+    pin 0 "$BUILD/bench/bench_audition_pipeline"
+  fi
 fi

@@ -1,0 +1,27 @@
+# End-to-end tests of the sig-sound executable (issue 4, "Accuracy" and "Bad input"): scenes
+# rendered with sim/audio (crossed head models, rooms, noise, motor noise), the real binary run in
+# batch mode on the WAVs, its events scored against the rendering's truth.
+add_library(sigtrack_test_sound_scenes STATIC sound_scenes.cpp)
+target_link_libraries(sigtrack_test_sound_scenes PUBLIC sigtrack::sim_audio sigtrack::eventlog
+  PkgConfig::SNDFILE Boost::boost fmt::fmt)
+sigtrack_project_target(sigtrack_test_sound_scenes)
+
+function(sigtrack_sound_app_test name source timeout)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    return()
+  endif()
+  sigtrack_add_test(${name} SOURCES ${source} DEPS sigtrack_test_sound_scenes
+    LABELS integration TIMEOUT ${timeout})
+  if(TARGET sig-sound)
+    add_dependencies(${name} sig-sound)
+  endif()
+endfunction()
+
+sigtrack_sound_app_test(test_sound_bad_input test_bad_input.cpp 60)
+sigtrack_sound_app_test(test_sound_accuracy_one_talker test_accuracy_one_talker.cpp 240)
+sigtrack_sound_app_test(test_sound_two_talkers test_two_talkers.cpp 180)
+sigtrack_sound_app_test(test_sound_false_events test_false_events.cpp 120)
+sigtrack_sound_app_test(test_sound_motor_noise test_motor_noise.cpp 180)
+# The harness itself (scorer, voicing rule, rendered truth), without sig-sound.
+sigtrack_add_test(test_sound_scenes SOURCES test_sound_scenes.cpp DEPS sigtrack_test_sound_scenes
+  LABELS unit TIMEOUT 60)

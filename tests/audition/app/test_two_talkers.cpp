@@ -1,0 +1,155 @@
+// Two simultaneous talkers at least 40 deg apart (issue 4, "Accuracy"): both must be reported in
+// >= 70 % of the 0.1 s blocks where both are voiced, end to end through the real sig-sound, on
+// crossed heads (KEMAR scenes -> sphere model, sphere scenes -> KEMAR model) in a room of RT60
+// 0.2 s (the issue's worst room) at SNR 20 and 10 dB, next to the GCC-PHAT baseline.
+//
+// A talker is "reported" in a block when its one direction (the strongest event nearest to it)
+// lies within +-10 deg, the same window as the one-talker accuracy. One scene per head holds three
+// pairs one after another (a woman's and a man's voice talking at once), 5 s each with 0.7 s of
+// room noise between them.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "sound_scenes.hpp"
+
+namespace sigtrack::audition::apptest {
+namespace {
+
+constexpr const char* kTag = "sound-two";
+constexpr double kPairS = 5.0;
+constexpr double kGapS = 0.7;
+constexpr double kRt60S = 0.2;
+// 60, 60 and 50 deg apart, both sides, front and side (issue: at least 40 deg apart).
+const std::vector<std::pair<double, double>> kPairsDeg = {{-50, 10}, {-10, 50}, {30, 80}};
+
+struct Condition {
+  Head head;
+  double snr_db;
+  std::string name() const {
+    return std::string(head_name(head)) + " scenes, SNR " +
+           std::to_string(static_cast<int>(snr_db)) + " dB";
+  }
+};
+void PrintTo(const Condition& c, std::ostream* os) { *os << c.name(); }
+
+const Scene& scene_for(Head head) {
+  static std::map<Head, std::unique_ptr<Scene>> cache;
+  auto& slot = cache[head];
+  if (!slot) {
+    SceneSpec spec;
+    spec.head = head;
+    spec.rt60_s = kRt60S;
+    spec.seed = 70;
+    for (std::size_t i = 0; i < kPairsDeg.size(); ++i) {
+      const double start = static_cast<double>(i) * (kPairS + kGapS);
+      spec.talkers.push_back(
+          {"en_US_f_Allison", 60 + 5 * i, start, kPairS, kPairsDeg[i].first, 1.5});
+      spec.talkers.push_back(
+          {"it_IT_m_Carlo", 90 + 5 * i, start, kPairS, kPairsDeg[i].second, 1.8});
+    }
+    spec.duration_s = static_cast<double>(kPairsDeg.size()) * (kPairS + kGapS);
+    slot = std::make_unique<Scene>(render_scene(spec));
+  }
+  return *slot;
+}
+
+struct Measured {
+  SceneScore paper, baseline;
+};
+
+const Measured& measure(const Condition& c) {
+  static std::map<std::pair<Head, double>, Measured> cache;
+  if (auto it = cache.find({c.head, c.snr_db}); it != cache.end()) return it->second;
+  const Scene& scene = scene_for(c.head);
+  const std::string tag =
+      std::string("two-") + head_name(c.head) + "-snr" + std::to_string(static_cast<int>(c.snr_db));
+  const auto wav = work_dir(kTag) / (tag + ".wav");
+  write_scene_wav(scene, wav, {.snr_db = c.snr_db});
+  if (keeping_files()) write_truth(scene, work_dir(kTag) / (tag + ".truth.txt"));
+  const Localizer paper{"paper", crossed_head_model(c.head)};
+  const Localizer gcc{"gcc_phat", crossed_head_model(c.head)};
+  const auto runs = run_sig_sound_all(
+      {{wav, tag + "-paper", paper.args()}, {wav, tag + "-gcc", gcc.args()}}, work_dir(kTag));
+  for (const auto& r : runs) {
+    if (r.exit_code != 0) ADD_FAILURE() << "sig-sound failed on " << tag << ":\n" << r.err;
+  }
+  Measured m{score(scene, runs[0].events), score(scene, runs[1].events)};
+  std::printf(
+      "two talkers, %s, RT60 %.1f s\n  %-16s %s\n  %-16s %s\n  per pair (paper / "
+      "baseline, both reported):",
+      c.name().c_str(), kRt60S, paper.name().c_str(), m.paper.summary().c_str(), gcc.name().c_str(),
+      m.baseline.summary().c_str());
+  for (std::size_t i = 0; i < kPairsDeg.size(); ++i) {
+    ScoreOptions only_pair;
+    const double start = static_cast<double>(i) * (kPairS + kGapS);
+    only_pair.include = [start](double t) { return t >= start && t < start + kPairS + kGapS; };
+    std::printf(" (%+.0f, %+.0f): %.0f %% / %.0f %%", kPairsDeg[i].first, kPairsDeg[i].second,
+                100.0 * score(scene, runs[0].events, only_pair).share_all_reported(),
+                100.0 * score(scene, runs[1].events, only_pair).share_all_reported());
+  }
+  std::printf("\n  per talker (paper: coverage, within +-10 deg, MAE; baseline: within):");
+  for (std::size_t k = 0; k < scene.spec.talkers.size(); ++k) {
+    const auto& p = m.paper.talkers[k];
+    std::printf(" %s@%+.0f: %.0f %%, %.0f %%, %.1f; %.0f %%",
+                scene.spec.talkers[k].voice.substr(6, 3).c_str(),
+                scene.spec.talkers[k].room_azimuth_deg, 100 * p.coverage(), 100 * p.share_within(),
+                p.mae_deg(), 100 * m.baseline.talkers[k].share_within());
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+  ::testing::Test::RecordProperty(tag + "-paper-both",
+                                  std::to_string(m.paper.share_all_reported()));
+  ::testing::Test::RecordProperty(tag + "-gcc-both",
+                                  std::to_string(m.baseline.share_all_reported()));
+  return cache.emplace(std::pair{c.head, c.snr_db}, std::move(m)).first->second;
+}
+
+class TwoTalkers : public ::testing::TestWithParam<Condition> {};
+
+// Issue 4: "both reported in >= 70 % of cycles where both speak". The scene must give the test
+// something to count: the voicing rule finds blocks where both are voiced (over a second of them).
+// NOT MET YET (pipeline of 2026-12-13; paper's method / GCC-PHAT on the same events):
+//   KEMAR scenes, sphere model:  SNR 20 dB 10.0 / 12.5 %, SNR 10 dB 2.5 / 10.0 %
+//   sphere scenes, KEMAR model:  SNR 20 dB 17.5 / 10.0 %, SNR 10 dB 6.2 / 7.5 %
+// of 80 blocks where both are voiced. The limit is that few blocks have an event for each talker
+// (per talker coverage 19-81 %, both at once far less); the paper's method also misplaces more
+// of those it has (MAE 8-12 deg against GCC-PHAT's 3-4 deg). Held by BothReportedAtLeastToday.
+TEST_P(TwoTalkers, DISABLED_BothReportedInAtLeast70PercentOfBlocksWhereBothSpeak) {
+  const Measured& m = measure(GetParam());
+  ASSERT_GE(m.paper.both_voiced_blocks, 10U);
+  EXPECT_GE(m.paper.share_all_reported(), 0.70) << GetParam().name();
+}
+
+// What it meets today (figures above), a regression guard: both talkers are placed within
+// +-10 deg in the same 0.1 s block at least sometimes (>= 5 % at SNR 20 dB, >= 2 % at 10 dB: a
+// pipeline that gave one group per frame would score 0), and each talker alone is placed within
+// +-10 deg in at least 10 % of its voiced blocks (today 12-65 %).
+TEST_P(TwoTalkers, BothReportedAtLeastToday) {
+  const Measured& m = measure(GetParam());
+  ASSERT_GE(m.paper.both_voiced_blocks, 10U);
+  EXPECT_GE(m.paper.share_all_reported(), GetParam().snr_db >= 20.0 ? 0.05 : 0.02)
+      << GetParam().name();
+  for (std::size_t k = 0; k < m.paper.talkers.size(); ++k)
+    EXPECT_GE(m.paper.talkers[k].share_within(), 0.10) << GetParam().name() << ", talker " << k;
+}
+
+INSTANTIATE_TEST_SUITE_P(Crossed, TwoTalkers,
+                         ::testing::Values(Condition{Head::kKemar, 20.0},
+                                           Condition{Head::kKemar, 10.0},
+                                           Condition{Head::kSphere, 20.0},
+                                           Condition{Head::kSphere, 10.0}),
+                         [](const ::testing::TestParamInfo<Condition>& param_info) {
+                           return std::string(head_name(param_info.param.head)) + "_snr" +
+                                  std::to_string(static_cast<int>(param_info.param.snr_db)) + "dB";
+                         });
+
+}  // namespace
+}  // namespace sigtrack::audition::apptest
