@@ -42,3 +42,21 @@ if(TARGET sigtrack_audition_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benc
   set_target_properties(bench_audition_pipeline PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
+# Real-time factor of the Speaker module's features and scoring, 10 speakers (speaker/, issue 6).
+if(TARGET sigtrack_speaker_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_speaker.cpp)
+  add_executable(bench_speaker bench_speaker.cpp)
+  target_link_libraries(bench_speaker PRIVATE sigtrack::speaker_pipeline sigtrack::sim_audio
+    benchmark::benchmark)
+  target_compile_definitions(bench_speaker PRIVATE
+    SIGTRACK_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  sigtrack_project_target(bench_speaker)
+  set_target_properties(bench_speaker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()
+# Frame pairs per second of the Stereo Vision module at 640x480, 64 disparities, one core (issue 7).
+if(TARGET sigtrack_stereo_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_stereo.cpp)
+  add_executable(bench_stereo bench_stereo.cpp)
+  target_link_libraries(bench_stereo PRIVATE sigtrack::stereo sigtrack::sim_video benchmark::benchmark)
+  target_compile_definitions(bench_stereo PRIVATE SIGTRACK_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  sigtrack_project_target(bench_stereo)
+  set_target_properties(bench_stereo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

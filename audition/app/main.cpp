@@ -134,8 +134,10 @@ int run(node::NodeContext& ctx, const Options& o) {
   auto source = sources::open_audio_source(uri, so, clk);
   const auto format = source->format();
   if (format.channels != channels && !(channels == 2 && format.channels >= 2)) {
-    ctx.log().error("{} has {} channels; source.channels = {} expects {}", source->describe(),
-                    format.channels, channels, channels);
+    ctx.log().error("{} has {} channel(s); sig-sound needs {} ({})", source->describe(),
+                    format.channels, channels == 2 ? "at least 2" : "4",
+                    channels == 2 ? "left and right ear"
+                                  : "left ear, right ear, inner left, inner right: source.channels = 4");
     return 2;
   }
   audition::AuditionPipeline pipeline(audition_cfg,

@@ -1,0 +1,65 @@
+#pragma once
+// The types the Stereo Vision parts hand each other (paper 2 §3.4).
+//
+// Images are the left camera's after rectification: the left camera is the rig's reference, a
+// disparity map is aligned with the left image (u_left − u_right, in pixels) and NaN marks a pixel
+// without a valid disparity (unmatched, occluded, ambiguous or too little texture).
+//
+// The body frame (DESIGN.md, "Coordinates"): x forward along the rectified optical axis, y to the
+// left, z up, its origin `left_camera_in_body_m` away from the left camera's optical centre (the
+// middle of the baseline by default, where the simulator puts the head centre).
+
+#include <cstddef>
+#include <limits>
+#include <opencv2/core.hpp>
+
+#include "sigtrack/geometry/geometry.hpp"
+
+namespace sigtrack::stereo {
+
+inline constexpr float kInvalidDisparity = std::numeric_limits<float>::quiet_NaN();
+
+// The rectified rig: one pinhole model for both rectified images, the baseline, and where the
+// left camera sits in the body frame.
+struct RectifiedRig {
+  geometry::StereoRig rig;
+  geometry::Point3 left_camera_in_body_m;
+
+  const geometry::PinholeCamera& camera() const { return rig.camera(); }
+  cv::Size image_size() const { return {rig.camera().width_px(), rig.camera().height_px()}; }
+};
+
+// A run of similar disparity in the 1-D disparity map DM_1D (Eq. 10), columns inclusive.
+struct Segment {
+  int first_column = 0;
+  int last_column = 0;
+  double disparity_px = 0.0;  // mean of D_l(i) over the run
+  // A disparity step (or the image border) on each side: the run stands out from what is next to
+  // it, as a body does against the room.
+  bool left_edge = false;
+  bool right_edge = false;
+  bool left_at_border = false;
+  bool right_at_border = false;
+  int width_px() const { return last_column - first_column + 1; }
+};
+
+// One lengthwise object (a person's torso, a pole): a segment of DM_1D with the pixels of its
+// columns whose disparity is the segment's, localised at their centre of gravity.
+struct LengthwiseObject {
+  Segment segment;
+  // Centre of gravity of the region (the object's pixels), left rectified image.
+  double centre_u_px = 0.0;
+  double centre_v_px = 0.0;
+  double disparity_px = 0.0;  // mean disparity of the region's pixels
+  std::size_t pixels = 0;
+  double support = 0.0;  // region pixels / (segment width · image height)
+  // Triangulated at the centre of gravity (Z = f·B/d).
+  double depth_m = 0.0;         // along the optical axis
+  geometry::Point3 position_m;  // body frame
+  double distance_m = 0.0;      // horizontal (floor-plane) distance from the body origin
+  double azimuth_deg = 0.0;     // body frame, positive to the left
+  double elevation_deg = 0.0;   // positive up
+  double width_m = 0.0;         // of the segment at the object's depth
+};
+
+}  // namespace sigtrack::stereo
