@@ -16,6 +16,12 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(SOXR REQUIRED IMPORTED_TARGET soxr)
 # ALSA capture (common/src/sources/alsa_audio_source.cpp); libasound2-dev in scripts/setup.sh.
 pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
+# Speaker (speaker/): WebRTC's voice activity detector (libwebrtc-audio-processing-dev) and
+# Eigen (libeigen3-dev) for the GMMs; both in scripts/setup.sh.
+pkg_check_modules(WEBRTC_APM REQUIRED IMPORTED_TARGET webrtc-audio-processing)
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
 if(SIGTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

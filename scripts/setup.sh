@@ -17,11 +17,14 @@ PACKAGES=(
   nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # real data used by tests (see ../shared/DATA.md)
-  opencv-doc
+  # real data used by tests (see ../shared/DATA.md); opencv-data: the face cascades (sig-face)
+  opencv-doc opencv-data
   asterisk-core-sounds-en-wav asterisk-core-sounds-it-wav
   # two more voices for paper 1's "four people talking in turn" scene (config/scenes/)
   asterisk-core-sounds-fr-wav asterisk-core-sounds-ru-wav
+  # sig-speaker (speaker/): WebRTC's voice activity detector; the fifth voice (Menardi) and
+  # Allison in Spanish for speaker identification tests (tests/speaker/)
+  libwebrtc-audio-processing-dev asterisk-prompt-it-menardi-wav asterisk-core-sounds-es-wav
 )
 
 missing=()

@@ -13,6 +13,7 @@ sigtrack_add_area(sources
     capture_config.cpp
     video_source.cpp
     opencv_video_file_source.cpp
+    opencv_camera_source.cpp
     image_folder_source.cpp
     stereo_source.cpp
     pair_source.cpp

@@ -4,12 +4,20 @@
 #include "details/registry.hpp"
 
 namespace sigtrack::sources {
+namespace details {
+// opencv_camera_source.cpp (sig-face, issue 5): camera: and v4l2:
+std::unique_ptr<VideoSource> open_opencv_camera_source(const InputUri& uri,
+                                                       const VideoSourceOptions& options,
+                                                       clock::Clock& clock);
+}  // namespace details
 namespace {
 
 details::BackendRegistry<VideoBackendFactory>& registry() {
   static details::BackendRegistry<VideoBackendFactory> instance{
       {InputUri::Scheme::kFile, &details::open_opencv_video_file_source},
       {InputUri::Scheme::kImages, &details::open_image_folder_source},
+      {InputUri::Scheme::kCamera, &details::open_opencv_camera_source},
+      {InputUri::Scheme::kV4l2, &details::open_opencv_camera_source},
   };
   return instance;
 }

@@ -1,0 +1,4 @@
+# Tests of vision/pipeline: the shipped config, real faces in frames to face events, database
+# changes applied online.
+sigtrack_add_vision_test(test_vision_pipeline SOURCES test_pipeline.cpp
+  DEPS sigtrack::vision_pipeline sigtrack::sim_scene opencv_imgcodecs LABELS unit TIMEOUT 120)
