@@ -27,7 +27,7 @@ endif()
 add_subdirectory(common)
 add_subdirectory(sim)
 # The modules (DESIGN.md, "Layout"): each folder builds once it has a CMakeLists.txt.
-foreach(module audition vision stereo speaker association attention motor viewer)
+foreach(module audition vision stereo speaker association attention motor viewer launch)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

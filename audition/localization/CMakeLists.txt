@@ -1,7 +1,7 @@
 # audition/localization: head models (epipolar, free field, rigid sphere, SOFA, calibration
 # table), the paper's IPD/IID/Dempster-Shafer localizer and the GCC-PHAT baseline (issue 4,
 # Processing step 5). The SOFA and calibration readers are its only file I/O.
-sigtrack_add_audition_part(localization
+sigtrack_add_module_part(audition localization
   SOURCES
     src/localization_config.cpp
     src/interaural_model.cpp

@@ -1,6 +1,6 @@
 # The simulator as a live source (issue 3, "Modes: Live"): sim:SCENE.yaml audio, camera and stereo
 # inputs that follow one scene clock and take the body yaw from motor state events (closed loop).
-sigtrack_add_sim_part(live SOURCES src/body_yaw_feed.cpp src/live_sources.cpp
+sigtrack_add_module_part(sim live SOURCES src/body_yaw_feed.cpp src/live_sources.cpp
   DEPS sigtrack::sim_render sigtrack::sim_video sigtrack::sim_scene sigtrack::sources
        sigtrack::clock sigtrack::proto
   PRIVATE_DEPS sigtrack::geometry)

@@ -14,6 +14,6 @@ target_include_directories(sigtrack_speaker_db_proto PUBLIC ${CMAKE_CURRENT_BINA
 target_link_libraries(sigtrack_speaker_db_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(sigtrack_speaker_db_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-sigtrack_add_speaker_part(models SOURCES src/speaker_database.cpp
+sigtrack_add_module_part(speaker models SOURCES src/speaker_database.cpp
   DEPS sigtrack::speaker_gmm
   PRIVATE_DEPS sigtrack_speaker_db_proto Boost::headers)

@@ -144,10 +144,10 @@ TEST(StereoBackends, OnlyPairAndLaterSimAreStereoInputs) {
   EXPECT_TRUE(throws_with<SourceError>(
       [&] { open_stereo_source(parse_input_uri("camera:0"), {}, clock); },
       "camera:0 is not stereo input; stereo inputs are pair:LEFT,RIGHT, sim:"));
-  // A pair of cameras parses, and fails only because no camera backend is built yet.
+  // A pair of cameras parses and reaches the camera backend, which names the missing device.
   EXPECT_TRUE(throws_with<SourceError>(
-      [&] { open_stereo_source(parse_input_uri("pair:camera:0,camera:1"), {}, clock); },
-      "live-camera backend of sig-face"));
+      [&] { open_stereo_source(parse_input_uri("pair:camera:97,camera:96"), {}, clock); },
+      "no camera at /dev/video97"));
 }
 
 }  // namespace

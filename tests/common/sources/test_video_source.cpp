@@ -327,18 +327,25 @@ TEST(ImageFolderSource, EmptyOrMissingFoldersAreClearErrors) {
       [&] { open_text("images:" + (dir / "none").string(), clock); }, "no such folder"));
 }
 
-TEST(VideoBackends, SchemesNotBuiltHereSayWhoProvidesThem) {
+TEST(VideoBackends, CameraSchemesNameTheMissingDevice) {
+  // The camera backend (OpenCV VideoCapture) is built in; a device that does not exist is a clear
+  // error naming the device node, never a hang or a crash.
   clock::ManualClock clock;
-  EXPECT_TRUE(throws_with<SourceError>([&] { open_text("camera:0", clock); },
-                                       "camera: input is provided by the live-camera backend of "
-                                       "sig-face (not built in this build)"));
-  EXPECT_TRUE(throws_with<SourceError>([&] { open_text("v4l2:/dev/video0", clock); },
-                                       "v4l2: input is provided by the live-camera backend"));
+  EXPECT_TRUE(throws_with<SourceError>([&] { open_text("camera:97", clock); },
+                                       "no camera at /dev/video97"));
+  EXPECT_TRUE(throws_with<SourceError>([&] { open_text("v4l2:/dev/video98", clock); },
+                                       "no camera at /dev/video98"));
+  TempDir dir;
+  std::ofstream(dir / "not-a-device") << "x";
+  EXPECT_TRUE(throws_with<SourceError>(
+      [&] { open_text("v4l2:" + (dir / "not-a-device").string(), clock); },
+      "is not a video device"));
   EXPECT_TRUE(throws_with<SourceError>([&] { open_text("alsa:default", clock); },
                                        "alsa:default is not video input"));
   EXPECT_TRUE(has_video_backend(InputUri::Scheme::kFile));
   EXPECT_TRUE(has_video_backend(InputUri::Scheme::kImages));
-  EXPECT_FALSE(has_video_backend(InputUri::Scheme::kCamera));
+  EXPECT_TRUE(has_video_backend(InputUri::Scheme::kCamera));
+  EXPECT_TRUE(has_video_backend(InputUri::Scheme::kV4l2));
 }
 
 }  // namespace
