@@ -25,6 +25,8 @@ PACKAGES=(
   # sig-speaker (speaker/): WebRTC's voice activity detector; the fifth voice (Menardi) and
   # Allison in Spanish for speaker identification tests (tests/speaker/)
   libwebrtc-audio-processing-dev asterisk-prompt-it-menardi-wav asterisk-core-sounds-es-wav
+  xvfb libx11-dev  # sig-viewer (viewer/): virtual X server + Xlib for the window test (tests/viewer/)
+  libgpiod-dev  # sig-motor (motor/): the direction GPIO through libgpiod where /dev/gpiochip* exists
 )
 
 missing=()

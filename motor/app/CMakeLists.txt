@@ -1,0 +1,2 @@
+sigtrack_add_executable(sig-motor SOURCES main.cpp
+  DEPS sigtrack::motor sigtrack::node sigtrack::eventlog)
