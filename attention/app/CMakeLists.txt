@@ -1,0 +1,2 @@
+sigtrack_add_executable(sig-attention SOURCES main.cpp
+  DEPS sigtrack::attention sigtrack::node sigtrack::eventlog)
