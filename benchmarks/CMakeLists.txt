@@ -60,3 +60,19 @@ if(TARGET sigtrack_stereo_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_
   sigtrack_project_target(bench_stereo)
   set_target_properties(bench_stereo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
+# Events per second through formation and association, and one sync tick (association/, issue 8).
+if(TARGET sigtrack_association_engine AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_association.cpp)
+  add_executable(bench_association bench_association.cpp)
+  target_link_libraries(bench_association PRIVATE sigtrack::association_engine benchmark::benchmark)
+  sigtrack_project_target(bench_association)
+  set_target_properties(bench_association PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()
+# Frames per second and latency p50/p99 of sig-face at 640x480, two faces, one core (vision/, issue 5).
+if(TARGET sigtrack_vision_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_face.cpp)
+  add_executable(bench_face bench_face.cpp)
+  target_link_libraries(bench_face PRIVATE sigtrack::vision_pipeline sigtrack::sim_video)
+  target_compile_definitions(bench_face PRIVATE SIGTRACK_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  sigtrack_project_target(bench_face)
+  set_target_properties(bench_face PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

@@ -1,5 +1,6 @@
 # sig-association: streams from events, and association of streams (paper 1, 4.3; paper 2, 3.5).
 # Numbers from the papers cite their place; the others say they are ours, and why.
+# Every key is read by association/engine/association_config.cpp; an unknown key is an error.
 node:
   name: association
   cycle_ms: 100                # both papers: "streams are synchronized every 100 msec"
@@ -8,14 +9,44 @@ node:
 
 association:
   short_term_memory_ms: 2000   # "events are stored in the short-term memory and kept only for 2 seconds"
-  delay_ms: 200                # "events in world coordinates are obtained with 200 ms delay"
-  sync_interval_ms: 100        # streams compared on a common 100 ms grid
+  # "events in world coordinates are obtained with 200 ms delay" (paper 2 3.5). Per deployment it
+  # must cover the slowest sensor's latency plus the network's delay and jitter; later events are
+  # dropped and counted (too_late_events in every snapshot).
+  delay_ms: 200
+  sync_interval_ms: 100        # streams compared on a common 100 ms grid; one snapshot per tick
   stream_keepalive_ms: 500     # "a stream is terminated if there is no event ... for more than 500 ms"
+  active_max_gap_ms: 250       # ours: state ACTIVE while the last event is this recent (slowest cycle 200 ms)
+  publish_tentative_streams: false  # ours: streams with fewer than confirm_events events stay internal
+
   # Body yaw at an event's capture time: interpolated from motor events by linear regression.
+  body_yaw:
+    regression_states_each_side: 1   # ours: the line through the bracketing states (clean potentiometer)
+    max_extrapolation_ms: 200        # ours: two motor cycles past the last state, then flagged
+
   stream_formation:
     sound_max_azimuth_diff_deg: 10   # "within the range of +-10 degree and with common F0"
+    sound_refine_window_deg: 5       # ours: peak interpolated with the best's 5-degree grid neighbours
+    harmonic_tolerance: 0.06         # the audition's harmonicity tolerance (DESIGN.md)
+    max_harmonic_number: 4           # ours: F0s related as n:1 for n <= 4 count as "common F0"
     face_max_distance_m: 0.40        # same face ID within 40 cm ("human motion ... less than 4 m/sec")
+    face_id_max_rank: 2              # ours: the stream's ID may be the event's runner-up (an ID error)
+    speaker_established_events: 4    # ours: a speaker stream with 4 events keeps to its speaker
+    face_range_tolerance_rel: 0.2    # ours: face gates widen along the line of sight by 20 % of the distance
     stereo_max_distance_m: 0.40      # paper 2: "within 40 cm"
+    confirm_events:                  # ours: events before a stream stands for a person
+      sound: 6                       #   (a false alarm is one event; an outlier tail a few)
+      face: 2
+      speaker: 1                     #   one speaker at a time: no false alarms to fear
+      stereo: 3
+    position_fit_ms: 500             # ours: regression line over the last 0.5 s of a stream's events
+    min_slope_span_ms: 300           # ours: shorter spans give the mean, not a line
+    max_extrapolation_ms: 100        # ours: follow the line one sync cycle past the last event
+    label_recency_gain_per_s: 0.5    # ours: "a later connected event has higher belief" (paper 2)
+    merge_duplicates: true           # ours: sound/face streams side by side > 50 % of 1 s are one
+    duplicate_gate_factor: 1.5       # ours: "side by side" = within 1.5 x the formation gates
+    duplicate_quick_ticks: 2         # ours: one voice (F0 1:1) side by side 2 ticks in a row: at once
+    reliability_age_ms: 1000         # ours: "the most reliable candidate": older streams, up to 1 s
+
   # Two streams are associated when close "for more than 50% of the 1 sec period".
   association_rules:
     window_ms: 1000
@@ -23,6 +54,8 @@ association:
     sound_face_max_azimuth_diff_deg: 10     # paper 2: Sound - Face, +-10 degree
     face_stereo_max_distance_m: 0.10        # paper 2: Face - Stereo Vision, 10 cm
     stereo_sound_max_azimuth_diff_deg: 10   # paper 2: Stereo Vision - Sound, +-10 degree
+    check_location_on_name_association: true  # ours: no name association across > 30 degrees
+
   # Paper 1: deassociated when one side "has not been found for more than 3 sec", or when the
   # directions differ by "more than 30 degree for 3 sec".
   deassociation:

@@ -1,0 +1,2 @@
+sigtrack_add_executable(sig-association SOURCES main.cpp
+  DEPS sigtrack::association sigtrack::node sigtrack::eventlog)

@@ -1,0 +1,168 @@
+#pragma once
+// The types the parts of the Association module hand each other (paper 1 §4.3, paper 2 §3.5),
+// and its settings. Every number has the papers' default; config/association.yaml holds the same
+// numbers and engine/association_config.hpp reads them.
+//
+// Time is the shared (master) time base in nanoseconds; azimuths are degrees, 0 = straight
+// ahead, positive = counter-clockwise (REP 103); "world" is the room frame, "body" the robot's.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace sigtrack::association {
+
+using Nanos = std::int64_t;
+
+inline constexpr Nanos ms_to_ns(double ms) { return static_cast<Nanos>(std::llround(ms * 1e6)); }
+inline constexpr double ns_to_ms(Nanos ns) { return static_cast<double>(ns) * 1e-6; }
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The stream types of paper 2 §3.5 (Table 3 gives what each knows of the location).
+enum class Modality : std::uint8_t { kSound = 0, kFace = 1, kSpeaker = 2, kStereo = 3 };
+inline constexpr int kModalities = 4;
+inline constexpr const char* to_string(Modality m) {
+  switch (m) {
+    case Modality::kSound:
+      return "sound";
+    case Modality::kFace:
+      return "face";
+    case Modality::kSpeaker:
+      return "speaker";
+    case Modality::kStereo:
+      return "stereo";
+  }
+  return "?";
+}
+// A bit per modality: association streams hold at most one stream of each type.
+inline constexpr unsigned modality_bit(Modality m) { return 1U << static_cast<unsigned>(m); }
+
+struct Label {
+  std::string name;
+  double probability = 0.0;
+};
+
+// One detection: a sound group, one face of a frame, one speaker decision, one stereo object.
+// The intake fills the body-frame fields from the event; world fields after the body yaw is known.
+struct Observation {
+  Modality modality = Modality::kSound;
+  Nanos time_ns = 0;               // capture time
+  std::uint64_t sequence = 0;      // arrival order, to keep equal capture times stable
+  std::uint32_t frame_index = 0;   // index within its sensor frame (faces, objects, groups)
+  double body_azimuth_deg = kNaN;  // NaN: no location (speaker)
+  double azimuth_deg = kNaN;       // world frame
+  double distance_m = kNaN;        // NaN: unknown (sound)
+  double elevation_deg = kNaN;     // NaN: unknown (sound, stereo without it)
+  double f0_hz = 0.0;              // sound
+  double reliability = 1.0;        // belief / P_v / detection score of the observation, [0, 1]
+  std::vector<Label> labels;       // face, speaker: n-best, best first
+  double body_yaw_deg = 0.0;       // body yaw used for the conversion
+  bool yaw_flagged = false;        // no motor state within the bound: last known yaw used
+
+  bool located() const { return !std::isnan(body_azimuth_deg); }
+  bool has_distance() const { return !std::isnan(distance_m); }
+};
+
+// ---------------------------------------------------------------- settings
+
+struct MotorSettings {
+  // Linear regression over this many motor states on each side of an event's time (ours: one
+  // each side is the line through the bracketing states, exact for a potentiometer's clean reading;
+  // more smooths a noisy sensor at the cost of rounding the corners of a turn).
+  int regression_states_each_side = 1;
+  // When no motor state follows an event, extrapolate at most this far past the last one (ours:
+  // two motor cycles); beyond, the last yaw is used and the event is flagged.
+  double max_extrapolation_ms = 200.0;
+};
+
+struct IntakeSettings {
+  double short_term_memory_ms = 2000.0;  // paper 1 §4.3: "kept only for 2 seconds"
+  double delay_ms = 200.0;               // paper 2 §3.5: "with 200 ms delay"
+  MotorSettings motor;
+  // Sound events give n-best directions on a 5° grid: the direction is interpolated between the
+  // best candidate and its neighbours at most this far away (ours: one grid step; 0: off).
+  double sound_refine_window_deg = 5.0;
+};
+
+struct FormationSettings {
+  double stream_keepalive_ms = 500.0;  // paper 1 §4.3 / paper 2 §3.5: 500 ms
+  // Among the streams an event may join, the most reliable wins (paper 1 §4.3); a stream's
+  // reliability grows with its age up to this (ours: the association window; 0: nearest wins).
+  double reliability_age_ms = 1000.0;
+  // A stream is "active" (not in its keep-alive margin) while its last event is at most this old
+  // (ours: a little more than the slowest sensor's cycle, the speaker's 200 ms).
+  double active_max_gap_ms = 250.0;
+  double sound_max_azimuth_diff_deg = 10.0;  // paper 2 §3.5: ±10°
+  double harmonic_tolerance = 0.06;          // DESIGN.md / audition: harmonicity 0.06
+  int max_harmonic_number = 4;               // ours: F0s related as n:1 up to n = 4
+  double face_max_distance_m = 0.40;         // paper 2 §3.5: 40 cm
+  // "Same face ID": the stream's ID is the event's best or, up to this rank, a runner-up (ours: 2
+  // lets one identification error join its stream, whose vote then corrects it, paper 2 §3.5).
+  int face_id_max_rank = 2;
+  // A live speaker stream with fewer events than this takes any speaker event (its first name
+  // may be an identification error, corrected by the vote); an established one only its own
+  // speaker's (same rank rule as faces), so that a change of speaker starts a new stream (ours).
+  int speaker_established_events = 4;
+  // A face's distance comes from its size and is far less accurate than its direction (about 10 %,
+  // sim/events): along the line of sight the face gates (40 cm here, 10 cm face-stereo) widen by
+  // this fraction of the distance; across it they stay as the paper has them (ours).
+  double face_range_tolerance_rel = 0.2;
+  double stereo_max_distance_m = 0.40;  // paper 2 §3.5: 40 cm
+  // Events a stream needs before it stands for a person (ours: one false alarm is not a person).
+  int sound_confirm_events = 6;
+  int face_confirm_events = 2;
+  int speaker_confirm_events = 1;
+  int stereo_confirm_events = 3;
+  // A stream's position at a sync tick: linear regression over its events of this span (ours).
+  double position_fit_ms = 500.0;
+  // The line's slope is used only when its events span at least this long; a shorter span gives
+  // the mean (ours: a slope from a fifth of a second of ±5° sound events is mostly noise).
+  double min_slope_span_ms = 300.0;
+  // How far past its last event a stream's line is followed (ours: one sync cycle).
+  double max_extrapolation_ms = 100.0;
+  // Label votes: an event's vote is its probability times (1 + gain · its time into the stream, s)
+  // (paper 2 §3.5: "a later connected event has higher belief"; ours: 0.5 makes an event 2 s into
+  // the stream count twice as much as the first).
+  double label_recency_gain_per_s = 0.5;
+  // Two sound streams with a common F0 within the ±10° gate, or two face streams with the same ID
+  // within 40 cm, that stay so for more than min_close_fraction of the association window are one
+  // person's stream split by an outlier: the younger (or the one outside an association) ends
+  // (ours). Stereo streams are never merged: two people crossing are within 40 cm for a while.
+  bool merge_duplicates = true;
+  // ... with the gates widened by this factor: the two halves of a talker's ±5° events settle
+  // about one gate apart, each stream taking the events nearer to it (ours).
+  double duplicate_gate_factor = 1.5;
+  // Two sound streams of one voice (F0 1:1) side by side this many ticks in a row are merged
+  // without waiting for the window (ours; 0: off).
+  int duplicate_quick_ticks = 2;
+};
+
+struct AssociationRules {
+  double sync_interval_ms = 100.0;  // both papers: "synchronized every 100 msec"
+  double window_ms = 1000.0;        // "more than 50% of the 1 sec period"
+  double min_close_fraction = 0.5;
+  double sound_face_max_azimuth_diff_deg = 10.0;    // paper 2: Sound - Face ±10°
+  double face_stereo_max_distance_m = 0.10;         // paper 2: Face - Stereo 10 cm
+  double stereo_sound_max_azimuth_diff_deg = 10.0;  // paper 2: Stereo - Sound ±10°
+  // Ours: two streams with locations are not associated by name (speaker-face, speaker-sound)
+  // when that would put directions further apart than the de-association threshold.
+  bool check_location_on_name_association = true;
+};
+
+struct DeassociationRules {
+  double missing_ms = 3000.0;          // paper 1 §4.3: "not been found for more than 3 sec"
+  double max_azimuth_diff_deg = 30.0;  // paper 1 §4.3: "more than 30°"
+  double diverged_ms = 3000.0;         // "... for 3 sec"
+};
+
+struct AssociationSettings {
+  IntakeSettings intake;
+  FormationSettings formation;
+  AssociationRules association;
+  DeassociationRules deassociation;
+  bool publish_tentative_streams = false;  // ours: snapshots carry confirmed streams only
+};
+
+}  // namespace sigtrack::association

@@ -1,0 +1,93 @@
+#include "sigtrack/association/association_config.hpp"
+
+namespace sigtrack::association {
+
+AssociationSettings load_association_settings(const config::Section& a) {
+  AssociationSettings s;
+  auto& in = s.intake;
+  auto& f = s.formation;
+  auto& r = s.association;
+  auto& d = s.deassociation;
+  in.short_term_memory_ms =
+      a.get_in_range<double>("short_term_memory_ms", in.short_term_memory_ms, 1.0, 6e5);
+  in.delay_ms = a.get_in_range<double>("delay_ms", in.delay_ms, 0.0, 6e5);
+  if (in.delay_ms >= in.short_term_memory_ms)
+    throw a.error("delay_ms", "the processing delay must be shorter than short_term_memory_ms (" +
+                                  std::to_string(in.short_term_memory_ms) + ")");
+  r.sync_interval_ms = a.get_in_range<double>("sync_interval_ms", r.sync_interval_ms, 1.0, 1e5);
+  f.stream_keepalive_ms =
+      a.get_in_range<double>("stream_keepalive_ms", f.stream_keepalive_ms, 0.0, 6e5);
+  f.active_max_gap_ms = a.get_in_range<double>("active_max_gap_ms", f.active_max_gap_ms, 0.0, 6e5);
+  s.publish_tentative_streams =
+      a.get<bool>("publish_tentative_streams", s.publish_tentative_streams);
+  if (const auto y = a.optional_section("body_yaw")) {
+    in.motor.regression_states_each_side = y->get_in_range<int>(
+        "regression_states_each_side", in.motor.regression_states_each_side, 1, 50);
+    in.motor.max_extrapolation_ms =
+        y->get_in_range<double>("max_extrapolation_ms", in.motor.max_extrapolation_ms, 0.0, 6e5);
+  }
+  if (const auto sf = a.optional_section("stream_formation")) {
+    f.sound_max_azimuth_diff_deg = sf->get_in_range<double>(
+        "sound_max_azimuth_diff_deg", f.sound_max_azimuth_diff_deg, 0.0, 180.0);
+    in.sound_refine_window_deg =
+        sf->get_in_range<double>("sound_refine_window_deg", in.sound_refine_window_deg, 0.0, 180.0);
+    f.harmonic_tolerance =
+        sf->get_in_range<double>("harmonic_tolerance", f.harmonic_tolerance, 0.0, 0.5);
+    f.max_harmonic_number =
+        sf->get_in_range<int>("max_harmonic_number", f.max_harmonic_number, 1, 32);
+    f.face_max_distance_m =
+        sf->get_in_range<double>("face_max_distance_m", f.face_max_distance_m, 0.0, 100.0);
+    f.face_id_max_rank = sf->get_in_range<int>("face_id_max_rank", f.face_id_max_rank, 1, 100);
+    f.speaker_established_events =
+        sf->get_in_range<int>("speaker_established_events", f.speaker_established_events, 1, 1000);
+    f.face_range_tolerance_rel =
+        sf->get_in_range<double>("face_range_tolerance_rel", f.face_range_tolerance_rel, 0.0, 10.0);
+    f.stereo_max_distance_m =
+        sf->get_in_range<double>("stereo_max_distance_m", f.stereo_max_distance_m, 0.0, 100.0);
+    if (const auto c = sf->optional_section("confirm_events")) {
+      f.sound_confirm_events = c->get_in_range<int>("sound", f.sound_confirm_events, 1, 1000);
+      f.face_confirm_events = c->get_in_range<int>("face", f.face_confirm_events, 1, 1000);
+      f.speaker_confirm_events = c->get_in_range<int>("speaker", f.speaker_confirm_events, 1, 1000);
+      f.stereo_confirm_events = c->get_in_range<int>("stereo", f.stereo_confirm_events, 1, 1000);
+    }
+    f.position_fit_ms = sf->get_in_range<double>("position_fit_ms", f.position_fit_ms, 0.0, 6e4);
+    f.min_slope_span_ms =
+        sf->get_in_range<double>("min_slope_span_ms", f.min_slope_span_ms, 0.0, 6e4);
+    f.max_extrapolation_ms =
+        sf->get_in_range<double>("max_extrapolation_ms", f.max_extrapolation_ms, 0.0, 6e4);
+    f.label_recency_gain_per_s =
+        sf->get_in_range<double>("label_recency_gain_per_s", f.label_recency_gain_per_s, 0.0, 1e3);
+    f.merge_duplicates = sf->get<bool>("merge_duplicates", f.merge_duplicates);
+    f.duplicate_quick_ticks =
+        sf->get_in_range<int>("duplicate_quick_ticks", f.duplicate_quick_ticks, 0, 1000);
+    f.duplicate_gate_factor =
+        sf->get_in_range<double>("duplicate_gate_factor", f.duplicate_gate_factor, 1.0, 10.0);
+    f.reliability_age_ms =
+        sf->get_in_range<double>("reliability_age_ms", f.reliability_age_ms, 0.0, 6e5);
+  }
+  if (const auto ar = a.optional_section("association_rules")) {
+    r.window_ms = ar->get_in_range<double>("window_ms", r.window_ms, 1.0, 6e5);
+    if (r.window_ms < r.sync_interval_ms)
+      throw ar->error("window_ms", "the association window must hold at least one sync tick (" +
+                                       std::to_string(r.sync_interval_ms) + " ms)");
+    r.min_close_fraction =
+        ar->get_in_range<double>("min_close_fraction", r.min_close_fraction, 0.0, 1.0);
+    r.sound_face_max_azimuth_diff_deg = ar->get_in_range<double>(
+        "sound_face_max_azimuth_diff_deg", r.sound_face_max_azimuth_diff_deg, 0.0, 180.0);
+    r.face_stereo_max_distance_m = ar->get_in_range<double>(
+        "face_stereo_max_distance_m", r.face_stereo_max_distance_m, 0.0, 100.0);
+    r.stereo_sound_max_azimuth_diff_deg = ar->get_in_range<double>(
+        "stereo_sound_max_azimuth_diff_deg", r.stereo_sound_max_azimuth_diff_deg, 0.0, 180.0);
+    r.check_location_on_name_association =
+        ar->get<bool>("check_location_on_name_association", r.check_location_on_name_association);
+  }
+  if (const auto de = a.optional_section("deassociation")) {
+    d.missing_ms = de->get_in_range<double>("missing_ms", d.missing_ms, 0.0, 6e5);
+    d.max_azimuth_diff_deg =
+        de->get_in_range<double>("max_azimuth_diff_deg", d.max_azimuth_diff_deg, 0.0, 180.0);
+    d.diverged_ms = de->get_in_range<double>("diverged_ms", d.diverged_ms, 0.0, 6e5);
+  }
+  return s;
+}
+
+}  // namespace sigtrack::association

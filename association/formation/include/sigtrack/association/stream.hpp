@@ -1,0 +1,96 @@
+#pragma once
+// A stream: a temporal sequence of events of one type (paper 1 §4.3, paper 2 §3.5), with the line
+// its recent positions follow (used for matching new events and for synchronisation: "linear
+// regression is used for interpolation", paper 1 §4.3) and its re-voted name labels.
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "sigtrack/association/types.hpp"
+
+namespace sigtrack::association {
+
+struct Position {
+  double azimuth_deg = kNaN;  // world frame
+  double distance_m = kNaN;
+  double elevation_deg = kNaN;
+  bool located() const { return !std::isnan(azimuth_deg); }
+  bool has_distance() const { return !std::isnan(distance_m); }
+};
+
+// Horizontal distance between two positions with distances (NaN if either has none).
+double floor_distance_m(const Position& a, const Position& b);
+// Whether two positions (one of them a face's) are within `gate_m`: across the line of sight
+// (mean distance × azimuth difference) within gate_m, along it (difference of the distances)
+// within gate_m + range_tolerance_rel × the mean distance. False without distances.
+bool within_face_gate(const Position& a, const Position& b, double gate_m,
+                      double range_tolerance_rel);
+// Smallest angle between two azimuths, [0, 180].
+double azimuth_distance_deg(double a_deg, double b_deg);
+double wrap_azimuth_deg(double a_deg);
+
+class Stream {
+ public:
+  Stream(std::uint64_t key, std::uint64_t id, const Observation& first,
+         const FormationSettings& settings);
+
+  std::uint64_t key() const { return key_; }  // never changes
+  std::uint64_t id() const { return id_; }    // published id (see fusion/associator.hpp)
+  void set_id(std::uint64_t id) { id_ = id; }
+  Modality modality() const { return modality_; }
+  Nanos start_ns() const { return start_ns_; }
+  Nanos last_event_ns() const { return last_event_ns_; }
+  std::uint64_t events() const { return events_; }
+  bool confirmed() const { return confirmed_; }
+  bool ended() const { return ended_; }
+  void end() { ended_ = true; }
+  bool yaw_flagged() const { return yaw_flagged_; }
+  double f0_hz() const { return f0_hz_; }
+  std::uint64_t association() const { return association_; }
+  void set_association(std::uint64_t association_key) { association_ = association_key; }
+
+  void add(const Observation& o);
+
+  // Where the stream's line puts it at `t_ns`: the regression over its events of the last
+  // position_fit_ms, followed at most max_extrapolation_ms past the last event (held after).
+  Position position_at(Nanos t_ns) const;
+  // The best-voted name and its share of the votes ("" if the type has no names).
+  const std::string& label() const { return label_; }
+  // Every voted name with its share of the votes, best first.
+  std::vector<Label> labels() const;
+
+ private:
+  struct Point {
+    Nanos t_ns;
+    double azimuth_deg;  // unwrapped against the previous point
+    double distance_m;
+    double elevation_deg;
+  };
+  void refit();
+  void vote(const std::vector<Label>& labels, Nanos t_ns);
+
+  const FormationSettings* settings_;
+  std::uint64_t key_;
+  std::uint64_t id_;
+  Modality modality_;
+  Nanos start_ns_;
+  Nanos last_event_ns_;
+  std::uint64_t events_ = 0;
+  bool confirmed_ = false;
+  bool ended_ = false;
+  bool yaw_flagged_ = false;
+  double f0_hz_ = 0.0;
+  std::uint64_t association_ = 0;
+  std::deque<Point> points_;
+  // The fitted lines: value = v0 + slope * (t - fit_t0), seconds.
+  Nanos fit_t0_ = 0;
+  double az0_ = kNaN, az_slope_ = 0.0;
+  double dist0_ = kNaN, dist_slope_ = 0.0;
+  double elev_ = kNaN;
+  std::vector<std::pair<std::string, double>> votes_;
+  std::string label_;
+};
+
+}  // namespace sigtrack::association

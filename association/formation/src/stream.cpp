@@ -1,0 +1,176 @@
+#include "sigtrack/association/stream.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sigtrack::association {
+
+double wrap_azimuth_deg(double a) {
+  double r = std::remainder(a, 360.0);
+  if (r <= -180.0) r += 360.0;
+  return r;
+}
+
+double azimuth_distance_deg(double a, double b) { return std::abs(wrap_azimuth_deg(a - b)); }
+
+double floor_distance_m(const Position& a, const Position& b) {
+  if (!a.located() || !b.located() || !a.has_distance() || !b.has_distance()) return kNaN;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  const double ax = a.distance_m * std::cos(a.azimuth_deg * kDegToRad);
+  const double ay = a.distance_m * std::sin(a.azimuth_deg * kDegToRad);
+  const double bx = b.distance_m * std::cos(b.azimuth_deg * kDegToRad);
+  const double by = b.distance_m * std::sin(b.azimuth_deg * kDegToRad);
+  return std::hypot(ax - bx, ay - by);
+}
+
+bool within_face_gate(const Position& a, const Position& b, double gate_m,
+                      double range_tolerance_rel) {
+  if (!a.located() || !b.located() || !a.has_distance() || !b.has_distance()) return false;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  const double mean_r = 0.5 * (a.distance_m + b.distance_m);
+  const double across = mean_r * azimuth_distance_deg(a.azimuth_deg, b.azimuth_deg) * kDegToRad;
+  const double along = std::abs(a.distance_m - b.distance_m);
+  return across <= gate_m && along <= gate_m + range_tolerance_rel * mean_r;
+}
+
+namespace {
+int confirm_events(Modality m, const FormationSettings& s) {
+  switch (m) {
+    case Modality::kSound:
+      return s.sound_confirm_events;
+    case Modality::kFace:
+      return s.face_confirm_events;
+    case Modality::kSpeaker:
+      return s.speaker_confirm_events;
+    case Modality::kStereo:
+      return s.stereo_confirm_events;
+  }
+  return 1;
+}
+}  // namespace
+
+Stream::Stream(std::uint64_t key, std::uint64_t id, const Observation& first,
+               const FormationSettings& settings)
+    : settings_(&settings),
+      key_(key),
+      id_(id),
+      modality_(first.modality),
+      start_ns_(first.time_ns),
+      last_event_ns_(first.time_ns) {
+  add(first);
+}
+
+void Stream::add(const Observation& o) {
+  ++events_;
+  last_event_ns_ = std::max(last_event_ns_, o.time_ns);
+  yaw_flagged_ = o.yaw_flagged;
+  if (events_ >= static_cast<std::uint64_t>(std::max(1, confirm_events(modality_, *settings_))))
+    confirmed_ = true;
+  if (o.f0_hz > 0.0) {
+    // The latest F0 with a little memory: a voice's pitch drifts; an event joined by a harmonic
+    // relation (an octave error) leaves the stream's F0 as it is.
+    const double r = f0_hz_ > 0.0 ? o.f0_hz / f0_hz_ : 1.0;
+    if (std::abs(r - 1.0) <= settings_->harmonic_tolerance)
+      f0_hz_ = f0_hz_ > 0.0 ? 0.5 * (f0_hz_ + o.f0_hz) : o.f0_hz;
+  }
+  if (!o.labels.empty()) vote(o.labels, o.time_ns);
+  if (o.located()) {
+    double az = o.azimuth_deg;
+    if (!points_.empty())
+      az = points_.back().azimuth_deg + wrap_azimuth_deg(az - points_.back().azimuth_deg);
+    points_.push_back(Point{o.time_ns, az, o.distance_m, o.elevation_deg});
+    const Nanos keep_from = last_event_ns_ - ms_to_ns(settings_->position_fit_ms);
+    while (points_.size() > 1 && points_.front().t_ns < keep_from) points_.pop_front();
+    refit();
+  }
+}
+
+void Stream::refit() {
+  // Least squares lines through the kept points (times in seconds from the last point).
+  fit_t0_ = points_.back().t_ns;
+  double n = 0, st = 0, stt = 0, sa = 0, sta = 0;
+  double nd = 0, std_ = 0, sttd = 0, sd = 0, stdd = 0;
+  double ne = 0, se = 0;
+  for (const auto& p : points_) {
+    const double t = static_cast<double>(p.t_ns - fit_t0_) * 1e-9;
+    n += 1;
+    st += t;
+    stt += t * t;
+    sa += p.azimuth_deg;
+    sta += t * p.azimuth_deg;
+    if (!std::isnan(p.distance_m)) {
+      nd += 1;
+      std_ += t;
+      sttd += t * t;
+      sd += p.distance_m;
+      stdd += t * p.distance_m;
+    }
+    if (!std::isnan(p.elevation_deg)) {
+      ne += 1;
+      se += p.elevation_deg;
+    }
+  }
+  const bool sloped = static_cast<double>(points_.back().t_ns - points_.front().t_ns) >=
+                      settings_->min_slope_span_ms * 1e6;
+  auto line = [sloped](double cnt, double sx, double sxx, double sy, double sxy, double& v0,
+                       double& slope) {
+    const double den = cnt * sxx - sx * sx;
+    // A span too short for a slope (one point, or all at one time): the mean.
+    if (!sloped || cnt < 2 || den < 1e-6 * cnt * cnt) {
+      v0 = sy / cnt;
+      slope = 0.0;
+      return;
+    }
+    slope = (cnt * sxy - sx * sy) / den;
+    v0 = (sy - slope * sx) / cnt;
+  };
+  line(n, st, stt, sa, sta, az0_, az_slope_);
+  if (nd > 0)
+    line(nd, std_, sttd, sd, stdd, dist0_, dist_slope_);
+  else
+    dist0_ = kNaN;
+  elev_ = ne > 0 ? se / ne : kNaN;
+}
+
+Position Stream::position_at(Nanos t_ns) const {
+  Position p;
+  if (points_.empty()) return p;
+  // Follow the line from the first kept point to max_extrapolation_ms past the last one.
+  const Nanos lo = points_.front().t_ns;
+  const Nanos hi = fit_t0_ + ms_to_ns(settings_->max_extrapolation_ms);
+  const double t = static_cast<double>(std::clamp(t_ns, lo, hi) - fit_t0_) * 1e-9;
+  p.azimuth_deg = wrap_azimuth_deg(az0_ + az_slope_ * t);
+  if (!std::isnan(dist0_)) p.distance_m = std::max(0.0, dist0_ + dist_slope_ * t);
+  p.elevation_deg = elev_;
+  return p;
+}
+
+void Stream::vote(const std::vector<Label>& labels, Nanos t_ns) {
+  const double age_s = static_cast<double>(t_ns - start_ns_) * 1e-9;
+  const double weight = 1.0 + settings_->label_recency_gain_per_s * std::max(0.0, age_s);
+  for (const auto& l : labels) {
+    auto it = std::find_if(votes_.begin(), votes_.end(),
+                           [&](const auto& v) { return v.first == l.name; });
+    if (it == votes_.end())
+      votes_.emplace_back(l.name, weight * l.probability);
+    else
+      it->second += weight * l.probability;
+  }
+  const auto best =
+      std::max_element(votes_.begin(), votes_.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  label_ = best->first;
+}
+
+std::vector<Label> Stream::labels() const {
+  double total = 0.0;
+  for (const auto& v : votes_) total += v.second;
+  std::vector<Label> out;
+  out.reserve(votes_.size());
+  for (const auto& v : votes_) out.push_back(Label{v.first, total > 0 ? v.second / total : 0.0});
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Label& a, const Label& b) { return a.probability > b.probability; });
+  return out;
+}
+
+}  // namespace sigtrack::association

@@ -1,0 +1,174 @@
+#include "sigtrack/association/stream_formation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sigtrack::association {
+namespace {
+// Larger than any mismatch of a confirmed stream (face: rank + distance share < max rank + 1).
+constexpr double kTentativePenalty = 1000.0;
+}  // namespace
+
+double harmonic_mismatch(double a, double b, int max_n, double tolerance) {
+  if (!(a > 0.0) || !(b > 0.0)) return -1.0;
+  const double r = std::max(a, b) / std::min(a, b);
+  const double n = std::round(r);
+  if (n < 1.0 || n > static_cast<double>(max_n)) return -1.0;
+  const double err = std::abs(r / n - 1.0);
+  // A relation n:1 ranks behind every 1:1 one (the same voice before an octave error).
+  return err <= tolerance ? err + (n - 1.0) * tolerance : -1.0;
+}
+
+StreamFormation::StreamFormation(const FormationSettings& formation,
+                                 const DeassociationRules& deassociation)
+    : formation_(formation), deassociation_(deassociation) {}
+
+Stream* StreamFormation::find(std::uint64_t key) {
+  for (auto& s : streams_)
+    if (s->key() == key) return s.get();
+  return nullptr;
+}
+
+const Stream* StreamFormation::find(std::uint64_t key) const {
+  for (const auto& s : streams_)
+    if (s->key() == key) return s.get();
+  return nullptr;
+}
+
+bool StreamFormation::accepts(const Stream& s, Nanos t_ns) const {
+  if (s.ended()) return false;
+  const Nanos gap = t_ns - s.last_event_ns();
+  const double limit_ms =
+      s.association() != 0 ? deassociation_.missing_ms : formation_.stream_keepalive_ms;
+  return static_cast<double>(gap) <= limit_ms * 1e6;
+}
+
+double StreamFormation::mismatch(const Stream& s, const Observation& o) const {
+  if (s.modality() != o.modality || !accepts(s, o.time_ns)) return -1.0;
+  switch (o.modality) {
+    case Modality::kSound: {
+      const double h = harmonic_mismatch(s.f0_hz(), o.f0_hz, formation_.max_harmonic_number,
+                                         formation_.harmonic_tolerance);
+      if (h < 0.0) return -1.0;
+      const double daz = azimuth_distance_deg(s.position_at(o.time_ns).azimuth_deg, o.azimuth_deg);
+      if (!(daz <= formation_.sound_max_azimuth_diff_deg)) return -1.0;
+      return daz / formation_.sound_max_azimuth_diff_deg + h / formation_.harmonic_tolerance;
+    }
+    case Modality::kFace: {
+      int rank = -1;
+      const int max_rank = std::max(1, formation_.face_id_max_rank);
+      for (int i = 0; i < static_cast<int>(o.labels.size()) && i < max_rank; ++i)
+        if (o.labels[static_cast<std::size_t>(i)].name == s.label()) {
+          rank = i;
+          break;
+        }
+      if (rank < 0) return -1.0;
+      const Position p = s.position_at(o.time_ns);
+      const Position q{o.azimuth_deg, o.distance_m, o.elevation_deg};
+      if (!within_face_gate(p, q, formation_.face_max_distance_m,
+                            formation_.face_range_tolerance_rel))
+        return -1.0;
+      // Ranked by ID, then by the distance across the line of sight (the accurate one).
+      const double across = 0.5 * (p.distance_m + q.distance_m) *
+                            azimuth_distance_deg(p.azimuth_deg, q.azimuth_deg) *
+                            (3.14159265358979323846 / 180.0);
+      return rank + 0.999 * std::min(1.0, across / formation_.face_max_distance_m);
+    }
+    case Modality::kStereo: {
+      const Position p = s.position_at(o.time_ns);
+      const double d = floor_distance_m(p, Position{o.azimuth_deg, o.distance_m, o.elevation_deg});
+      if (!(d <= formation_.stereo_max_distance_m)) return -1.0;
+      return d / formation_.stereo_max_distance_m;
+    }
+    case Modality::kSpeaker: {
+      // "Always connected to a speaker stream" (paper 2 §3.5) — of the same speaker: the stream's
+      // name among the event's best face_id_max_rank (ours: otherwise a change of speaker would
+      // relabel the previous speaker's stream and its association stream). A dormant stream (an
+      // association member) takes its speaker back the same way.
+      int rank = -1;
+      const int max_rank = std::max(1, formation_.face_id_max_rank);
+      for (int i = 0; i < static_cast<int>(o.labels.size()) && i < max_rank; ++i)
+        if (o.labels[static_cast<std::size_t>(i)].name == s.label()) {
+          rank = i;
+          break;
+        }
+      const Nanos gap = o.time_ns - s.last_event_ns();
+      const bool live = static_cast<double>(gap) <= formation_.stream_keepalive_ms * 1e6;
+      // A young live stream takes any speaker: its first name may be the wrong one (re-voted).
+      if (rank < 0 && live &&
+          s.events() < static_cast<std::uint64_t>(formation_.speaker_established_events))
+        rank = max_rank;
+      if (rank < 0) return -1.0;
+      return rank + std::min(0.999, static_cast<double>(gap) * 1e-10);
+    }
+  }
+  return -1.0;
+}
+
+void StreamFormation::connect(const std::vector<Observation>& observations) {
+  std::size_t i = 0;
+  while (i < observations.size()) {
+    std::size_t j = i + 1;
+    while (j < observations.size() && observations[j].time_ns == observations[i].time_ns &&
+           observations[j].modality == observations[i].modality)
+      ++j;
+    connect_frame(&observations[i], j - i);
+    i = j;
+  }
+}
+
+void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
+  pairs_.clear();
+  for (std::size_t k = 0; k < streams_.size(); ++k) {
+    const Stream& s = *streams_[k];
+    if (s.ended() || s.modality() != obs[0].modality) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      double c = mismatch(s, obs[i]);
+      // "If there are multiple candidates, the most reliable one is selected" (paper 1 §4.3): a
+      // stream's reliability grows with its age up to reliability_age_ms; without this, two
+      // streams 10° apart split one talker's ±5° events between them for good (ours).
+      if (c >= 0.0 && formation_.reliability_age_ms > 0.0) {
+        const double age_ms = ns_to_ms(obs[i].time_ns - s.start_ns());
+        c += 2.0 * (1.0 - std::clamp(age_ms / formation_.reliability_age_ms, 0.0, 1.0));
+      }
+      // A confirmed stream beats a tentative one: an outlier that started a stream must not
+      // split the person's events between two streams (ours).
+      if (c >= 0.0 && !s.confirmed()) c += kTentativePenalty;
+      if (c >= 0.0)
+        pairs_.push_back(Pair{c, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k)});
+    }
+  }
+  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) {
+    return a.cost != b.cost ? a.cost < b.cost : a.stream < b.stream;
+  });
+  obs_taken_.assign(n, 0);
+  stream_taken_.assign(streams_.size(), 0);
+  for (const Pair& p : pairs_) {
+    if (obs_taken_[p.obs] || stream_taken_[p.stream]) continue;
+    obs_taken_[p.obs] = 1;
+    stream_taken_[p.stream] = 1;
+    streams_[p.stream]->add(obs[p.obs]);
+    ++stats_.connected;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    ++stats_.observations;
+    if (obs_taken_[i]) continue;
+    streams_.push_back(std::make_unique<Stream>(next_key(), next_id(), obs[i], formation_));
+    ++stats_.streams_started;
+  }
+}
+
+void StreamFormation::expire(Nanos now_ns, std::vector<std::uint64_t>& ended) {
+  for (auto& s : streams_) {
+    if (s->ended() || accepts(*s, now_ns)) continue;
+    s->end();
+    ended.push_back(s->key());
+    ++stats_.streams_ended;
+  }
+}
+
+void StreamFormation::purge_ended() {
+  std::erase_if(streams_, [](const std::unique_ptr<Stream>& s) { return s->ended(); });
+}
+
+}  // namespace sigtrack::association

@@ -1,0 +1,456 @@
+#include "sigtrack/association/associator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sigtrack::association {
+namespace {
+
+std::uint64_t pair_key(std::uint64_t a, std::uint64_t b) {
+  if (a > b) std::swap(a, b);
+  return (a << 32) ^ b;
+}
+
+bool older(const Stream& a, const Stream& b) {
+  return a.start_ns() != b.start_ns() ? a.start_ns() < b.start_ns() : a.id() < b.id();
+}
+
+}  // namespace
+
+int location_rank(Modality m) {
+  switch (m) {
+    case Modality::kStereo:
+      return 0;
+    case Modality::kFace:
+      return 1;
+    case Modality::kSound:
+      return 2;
+    case Modality::kSpeaker:
+      return 3;
+  }
+  return 3;
+}
+
+Associator::Associator(const AssociationSettings& settings, StreamFormation& formation)
+    : settings_(settings), formation_(formation) {
+  const double n = settings.association.window_ms / settings.association.sync_interval_ms;
+  window_ticks_ = static_cast<std::size_t>(std::max(1.0, std::round(n)));
+}
+
+AssociationStream* Associator::group_of(const Stream& s) {
+  if (s.association() == 0) return nullptr;
+  for (auto& a : associations_)
+    if (a.key == s.association() && !a.ended) return &a;
+  return nullptr;
+}
+
+const AssociationStream* Associator::association_of(const Stream& s) const {
+  if (s.association() == 0) return nullptr;
+  for (const auto& a : associations_)
+    if (a.key == s.association() && !a.ended) return &a;
+  return nullptr;
+}
+
+std::uint64_t Associator::association_id_of(const Stream& s) const {
+  const auto* a = association_of(s);
+  return a != nullptr ? a->id : 0;
+}
+
+unsigned Associator::types_of(const Stream& s) const {
+  const auto* a = association_of(s);
+  if (a == nullptr) return modality_bit(s.modality());
+  unsigned bits = 0;
+  for (const auto k : a->members)
+    if (const Stream* m = formation_.find(k)) bits |= modality_bit(m->modality());
+  return bits;
+}
+
+bool Associator::live(const Stream& s, Nanos t_ns) const {
+  return !s.ended() && static_cast<double>(t_ns - s.last_event_ns()) <=
+                           settings_.formation.stream_keepalive_ms * 1e6;
+}
+
+bool Associator::may_associate(const Stream& a, const Stream& b) const {
+  if (!a.confirmed() || !b.confirmed() || a.ended() || b.ended()) return false;
+  const auto* ga = association_of(a);
+  const auto* gb = association_of(b);
+  if (ga != nullptr && ga == gb) return false;  // already together
+  // Paper 2 §3.5: not associated yet -> different types; associated -> no common type.
+  return (types_of(a) & types_of(b)) == 0;
+}
+
+double Associator::close_fraction(std::uint64_t ka, std::uint64_t kb) const {
+  const auto it = pairs_.find(pair_key(ka, kb));
+  if (it == pairs_.end()) return 0.0;
+  // Slots older than the newest evaluation count as "not close".
+  const auto age = tick_index_ - it->second.last_tick;
+  if (age >= window_ticks_) return 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i + age < window_ticks_; ++i)
+    count += it->second.close[(it->second.last_tick + window_ticks_ - i) % window_ticks_];
+  return static_cast<double>(count) / static_cast<double>(window_ticks_);
+}
+
+void Associator::record_pair(std::uint64_t ka, std::uint64_t kb, bool close) {
+  auto& h = pairs_[pair_key(ka, kb)];
+  if (h.close.empty()) {
+    h.close.assign(window_ticks_, 0);
+    h.last_tick = tick_index_;
+    h.close[tick_index_ % window_ticks_] = close ? 1 : 0;
+    h.run = close ? 1 : 0;
+    return;
+  }
+  h.run = close ? (tick_index_ - h.last_tick == 1 ? h.run + 1 : 1) : 0;
+  // Clear the slots of ticks in which the pair was not evaluated.
+  const auto gap = std::min<std::uint64_t>(tick_index_ - h.last_tick, window_ticks_);
+  for (std::uint64_t i = 1; i <= gap; ++i) h.close[(h.last_tick + i) % window_ticks_] = 0;
+  h.last_tick = tick_index_;
+  h.close[tick_index_ % window_ticks_] = close ? 1 : 0;
+}
+
+void Associator::remove_member(AssociationStream& a, std::uint64_t key) {
+  std::erase(a.members, key);
+  a.diverged_since.erase(key);
+  if (Stream* s = formation_.find(key)) s->set_association(0);
+}
+
+void Associator::dissolve_if_single(AssociationStream& a) {
+  if (a.ended || a.members.size() >= 2) return;
+  a.ended = true;
+  ++stats_.dissolved;
+  for (const auto k : a.members) {
+    Stream* s = formation_.find(k);
+    if (s == nullptr) continue;
+    s->set_association(0);
+    // The one that is left continues the association's track under its id.
+    if (!s->ended()) {
+      s->set_id(a.id);
+      a.id_handed_over = true;
+    }
+  }
+  a.members.clear();
+}
+
+bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location) {
+  if (!may_associate(a, b)) {
+    if ((types_of(a) & types_of(b)) != 0) ++stats_.refused_contradictions;
+    return false;
+  }
+  if (check_location && settings_.association.check_location_on_name_association) {
+    const Position pa = group_position(a, t_ns);
+    const Position pb = group_position(b, t_ns);
+    if (pa.located() && pb.located() &&
+        azimuth_distance_deg(pa.azimuth_deg, pb.azimuth_deg) >
+            settings_.deassociation.max_azimuth_diff_deg)
+      return false;
+  }
+  {
+    const auto& f = settings_.formation;
+    const double fa = group_f0(a);
+    const double fb = group_f0(b);
+    if (fa > 0.0 && fb > 0.0 &&
+        harmonic_mismatch(fa, fb, 1, f.harmonic_tolerance) < 0.0) {  // the same voice: 1:1
+      ++stats_.refused_contradictions;
+      return false;
+    }
+  }
+  AssociationStream* ga = group_of(a);
+  AssociationStream* gb = group_of(b);
+  if (ga == nullptr && gb == nullptr) {
+    AssociationStream n;
+    n.key = ++last_key_;
+    Stream& founder = older(a, b) ? a : b;
+    n.id = founder.id();
+    founder.set_id(formation_.next_id());
+    n.members = {founder.key(), (&founder == &a ? b : a).key()};
+    n.start_ns = std::min(a.start_ns(), b.start_ns());
+    a.set_association(n.key);
+    b.set_association(n.key);
+    associations_.push_back(std::move(n));
+    ++stats_.associations_made;
+    return true;
+  }
+  if (ga == nullptr || gb == nullptr) {
+    AssociationStream* g = ga != nullptr ? ga : gb;
+    Stream& joiner = ga != nullptr ? b : a;
+    g->members.push_back(joiner.key());
+    joiner.set_association(g->key);
+    g->start_ns = std::min(g->start_ns, joiner.start_ns());
+    return true;
+  }
+  // Two association streams: the older one takes the other's members.
+  AssociationStream* keep = ga->start_ns <= gb->start_ns ? ga : gb;
+  AssociationStream* gone = keep == ga ? gb : ga;
+  if (keep->voice_f0_hz <= 0.0) keep->voice_f0_hz = gone->voice_f0_hz;
+  for (const auto k : gone->members) {
+    keep->members.push_back(k);
+    if (Stream* s = formation_.find(k)) s->set_association(keep->key);
+  }
+  gone->members.clear();
+  gone->ended = true;
+  ++stats_.merges;
+  return true;
+}
+
+double Associator::group_f0(const Stream& s) const {
+  const AssociationStream* g = association_of(s);
+  if (g == nullptr) return s.modality() == Modality::kSound ? s.f0_hz() : 0.0;
+  for (const auto k : g->members)
+    if (const Stream* m = formation_.find(k); m != nullptr && m->modality() == Modality::kSound)
+      return m->f0_hz();
+  return g->voice_f0_hz;
+}
+
+Position Associator::group_position(const Stream& s, Nanos t_ns) {
+  if (const AssociationStream* g = association_of(s)) return g->position;
+  return s.position_at(t_ns);
+}
+
+void Associator::merge_duplicates(Nanos t_ns, std::vector<std::uint64_t>& ended) {
+  const auto& f = settings_.formation;
+  if (!f.merge_duplicates) return;
+  scratch_.clear();
+  for (const auto& s : formation_.streams())
+    if (s->confirmed() && live(*s, t_ns) &&
+        (s->modality() == Modality::kSound || s->modality() == Modality::kFace))
+      scratch_.push_back(s.get());
+  for (std::size_t i = 0; i < scratch_.size(); ++i) {
+    for (std::size_t j = i + 1; j < scratch_.size(); ++j) {
+      Stream& a = *scratch_[i];
+      Stream& b = *scratch_[j];
+      if (a.ended() || b.ended() || a.modality() != b.modality()) continue;
+      const Position pa = a.position_at(t_ns);
+      const Position pb = b.position_at(t_ns);
+      bool same = false;
+      if (a.modality() == Modality::kSound)
+        same = harmonic_mismatch(a.f0_hz(), b.f0_hz(), f.max_harmonic_number,
+                                 f.harmonic_tolerance) >= 0.0 &&
+               azimuth_distance_deg(pa.azimuth_deg, pb.azimuth_deg) <=
+                   f.duplicate_gate_factor * f.sound_max_azimuth_diff_deg;
+      else
+        same = a.label() == b.label() &&
+               within_face_gate(pa, pb, f.duplicate_gate_factor * f.face_max_distance_m,
+                                f.face_range_tolerance_rel);
+      // Pair keys of same-type pairs never collide with lower-level pairs (different types).
+      record_pair(a.key(), b.key(), same);
+      // Like an association: side by side for more than min_close_fraction of the window.
+      // Sooner for one voice (F0 1:1) side by side for duplicate_quick_ticks ticks in a row.
+      const bool same_voice =
+          a.modality() == Modality::kSound &&
+          harmonic_mismatch(a.f0_hz(), b.f0_hz(), 1, f.harmonic_tolerance) >= 0.0;
+      const bool quick = same_voice && f.duplicate_quick_ticks > 0 &&
+                         pairs_[pair_key(a.key(), b.key())].run >= f.duplicate_quick_ticks;
+      if (!quick && !(close_fraction(a.key(), b.key()) > settings_.association.min_close_fraction))
+        continue;
+      // Keep the associated one; else the older.
+      Stream* keep = &a;
+      if ((a.association() != 0) != (b.association() != 0))
+        keep = a.association() != 0 ? &a : &b;
+      else
+        keep = older(a, b) ? &a : &b;
+      Stream* gone = keep == &a ? &b : &a;
+      gone->end();
+      ended.push_back(gone->key());
+      ++stats_.duplicates_merged;
+    }
+  }
+}
+
+void Associator::lower_level(Nanos t_ns) {
+  const auto& rules = settings_.association;
+  scratch_.clear();
+  for (const auto& s : formation_.streams())
+    if (s->confirmed() && live(*s, t_ns) && s->modality() != Modality::kSpeaker)
+      scratch_.push_back(s.get());
+  // Synchronised positions of this tick.
+  std::vector<Position> pos(scratch_.size());
+  for (std::size_t i = 0; i < scratch_.size(); ++i) pos[i] = scratch_[i]->position_at(t_ns);
+  for (std::size_t i = 0; i < scratch_.size(); ++i) {
+    for (std::size_t j = i + 1; j < scratch_.size(); ++j) {
+      Stream& a = *scratch_[i];
+      Stream& b = *scratch_[j];
+      if (a.modality() == b.modality()) continue;
+      const unsigned pair = modality_bit(a.modality()) | modality_bit(b.modality());
+      bool close = false;
+      if (pair == (modality_bit(Modality::kSound) | modality_bit(Modality::kFace)))
+        close = azimuth_distance_deg(pos[i].azimuth_deg, pos[j].azimuth_deg) <=
+                rules.sound_face_max_azimuth_diff_deg;
+      else if (pair == (modality_bit(Modality::kFace) | modality_bit(Modality::kStereo)))
+        close = within_face_gate(pos[i], pos[j], rules.face_stereo_max_distance_m,
+                                 settings_.formation.face_range_tolerance_rel);
+      else if (pair == (modality_bit(Modality::kStereo) | modality_bit(Modality::kSound)))
+        close = azimuth_distance_deg(pos[i].azimuth_deg, pos[j].azimuth_deg) <=
+                rules.stereo_sound_max_azimuth_diff_deg;
+      else
+        continue;
+      record_pair(a.key(), b.key(), close);
+      if (a.association() != 0 && a.association() == b.association()) continue;
+      // "continues for more than 50% of a 1 sec period" (paper 2 §3.5).
+      if (close_fraction(a.key(), b.key()) > rules.min_close_fraction) associate(a, b, t_ns, false);
+    }
+  }
+}
+
+void Associator::higher_level(Nanos t_ns) {
+  for (const auto& sp : formation_.streams()) {
+    if (sp->modality() != Modality::kSpeaker || !sp->confirmed() || !live(*sp, t_ns)) continue;
+    if (sp->label().empty() || sp->label() == "unknown") continue;
+    for (const auto& f : formation_.streams()) {
+      if (f->modality() != Modality::kFace || !f->confirmed() || f->ended()) continue;
+      if (f->label() != sp->label()) continue;
+      associate(*sp, *f, t_ns, true);
+    }
+  }
+}
+
+void Associator::inter_level(Nanos t_ns) {
+  // The face names of a stream's association stream ("" if none, "?" if several disagree).
+  auto face_name = [&](const Stream& s) -> std::string {
+    const AssociationStream* g = association_of(s);
+    if (g == nullptr) return "";
+    for (const auto k : g->members)
+      if (const Stream* m = formation_.find(k); m != nullptr && m->modality() == Modality::kFace)
+        return m->label();
+    return "";
+  };
+  for (const auto& sp : formation_.streams()) {
+    if (sp->modality() != Modality::kSpeaker || !sp->confirmed() || !live(*sp, t_ns)) continue;
+    if (types_of(*sp) & modality_bit(Modality::kSound)) continue;  // has its sound already
+    Stream* best = nullptr;
+    Stream* named = nullptr;
+    for (const auto& so : formation_.streams()) {
+      if (so->modality() != Modality::kSound || !so->confirmed() || !live(*so, t_ns)) continue;
+      if (!may_associate(*sp, *so)) continue;
+      // Ours: a sound stream already associated with somebody else's face is not this
+      // speaker's; one associated with this speaker's face is (higher level, paper 2 §3.5).
+      const std::string face = face_name(*so);
+      if (!face.empty() && face != "unknown" && face != sp->label()) continue;
+      if (!face.empty() && face == sp->label()) named = so.get();
+      // "the nearest start time" (paper 2 §3.5); with one candidate, that one.
+      if (best == nullptr || std::llabs(so->start_ns() - sp->start_ns()) <
+                                 std::llabs(best->start_ns() - sp->start_ns()))
+        best = so.get();
+    }
+    if (named != nullptr) best = named;
+    if (best != nullptr) associate(*sp, *best, t_ns, true);
+  }
+}
+
+void Associator::deassociate_diverged(Nanos t_ns) {
+  const auto& d = settings_.deassociation;
+  for (auto& a : associations_) {
+    if (a.ended) continue;
+    // The reference: the most accurate live located member.
+    Stream* anchor = nullptr;
+    for (const auto k : a.members) {
+      Stream* s = formation_.find(k);
+      if (s == nullptr || s->modality() == Modality::kSpeaker || !live(*s, t_ns)) continue;
+      if (anchor == nullptr || location_rank(s->modality()) < location_rank(anchor->modality()))
+        anchor = s;
+    }
+    if (anchor == nullptr) continue;
+    const Position ref = anchor->position_at(t_ns);
+    std::vector<std::uint64_t> leaving;
+    for (const auto k : a.members) {
+      Stream* s = formation_.find(k);
+      if (s == nullptr || s == anchor || s->modality() == Modality::kSpeaker) continue;
+      if (!live(*s, t_ns)) continue;  // a dormant member keeps its place
+      const double diff = azimuth_distance_deg(s->position_at(t_ns).azimuth_deg, ref.azimuth_deg);
+      if (diff > d.max_azimuth_diff_deg) {
+        auto [it, inserted] = a.diverged_since.try_emplace(k, t_ns);
+        if (static_cast<double>(t_ns - it->second) >= d.diverged_ms * 1e6) leaving.push_back(k);
+      } else {
+        a.diverged_since.erase(k);
+      }
+    }
+    for (const auto k : leaving) {
+      remove_member(a, k);
+      ++stats_.members_diverged;
+    }
+    dissolve_if_single(a);
+  }
+}
+
+void Associator::update_positions(Nanos t_ns) {
+  for (auto& a : associations_) {
+    if (a.ended) continue;
+    const Stream* best = nullptr;
+    bool best_live = false;
+    for (const auto k : a.members) {
+      const Stream* s = formation_.find(k);
+      if (s == nullptr || s->modality() == Modality::kSpeaker) continue;
+      const bool l = live(*s, t_ns);
+      // Live before dormant; then stereo, face, sound; then the latest event.
+      const auto better = [&] {
+        if (best == nullptr) return true;
+        if (l != best_live) return l;
+        if (location_rank(s->modality()) != location_rank(best->modality()))
+          return location_rank(s->modality()) < location_rank(best->modality());
+        return s->last_event_ns() > best->last_event_ns();
+      }();
+      if (better) {
+        best = s;
+        best_live = l;
+      }
+    }
+    if (best == nullptr) continue;
+    Position p = best->position_at(t_ns);
+    // Distance and elevation from the most accurate member that has them (paper 2, Table 3:
+    // lower level association gives a sound stream distance and elevation).
+    if (!p.has_distance() || std::isnan(p.elevation_deg)) {
+      const Stream* with_d = nullptr;
+      const Stream* with_e = nullptr;
+      for (const auto k : a.members) {
+        const Stream* s = formation_.find(k);
+        if (s == nullptr || s->modality() == Modality::kSpeaker) continue;
+        const Position q = s->position_at(t_ns);
+        if (q.has_distance() &&
+            (with_d == nullptr || location_rank(s->modality()) < location_rank(with_d->modality())))
+          with_d = s;
+        if (!std::isnan(q.elevation_deg) && with_e == nullptr) with_e = s;
+      }
+      if (!p.has_distance() && with_d != nullptr)
+        p.distance_m = with_d->position_at(t_ns).distance_m;
+      if (std::isnan(p.elevation_deg) && with_e != nullptr)
+        p.elevation_deg = with_e->position_at(t_ns).elevation_deg;
+    }
+    a.position = p;
+    a.anchor = best->modality();
+    for (const auto k : a.members)
+      if (const Stream* s = formation_.find(k); s != nullptr && s->modality() == Modality::kSound)
+        a.voice_f0_hz = s->f0_hz();
+  }
+}
+
+void Associator::tick(Nanos t_ns, std::vector<std::uint64_t>& ended) {
+  ++tick_index_;
+  ++stats_.ticks;
+  merge_duplicates(t_ns, ended);
+  // A terminated member leaves its association stream (paper 2 §3.5).
+  for (const auto k : ended) {
+    const Stream* s = formation_.find(k);
+    if (s == nullptr || s->association() == 0) continue;
+    AssociationStream* a = group_of(*s);
+    if (a == nullptr) continue;
+    remove_member(*a, k);
+    ++stats_.members_missing;
+    dissolve_if_single(*a);
+  }
+  update_positions(t_ns);
+  lower_level(t_ns);
+  update_positions(t_ns);
+  inter_level(t_ns);
+  higher_level(t_ns);
+  deassociate_diverged(t_ns);
+  update_positions(t_ns);
+  // Pair histories of streams that are gone.
+  std::erase_if(pairs_,
+                [&](const auto& kv) { return tick_index_ - kv.second.last_tick > window_ticks_; });
+}
+
+void Associator::purge_ended() {
+  std::erase_if(associations_, [](const AssociationStream& a) { return a.ended; });
+}
+
+}  // namespace sigtrack::association

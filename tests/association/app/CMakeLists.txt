@@ -1,0 +1,6 @@
+# sig-association as a program: batch mode on a rendered scene, --help, configuration errors.
+sigtrack_add_test(test_sig_association SOURCES test_sig_association.cpp
+  DEPS sigtrack::association_engine sigtrack::sim_score sigtrack::sim_truth sigtrack::eventlog
+       OpenSSL::Crypto Boost::boost
+  LABELS integration TIMEOUT 300)
+add_dependencies(test_sig_association sig-scene sig-association)

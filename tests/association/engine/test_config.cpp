@@ -1,0 +1,72 @@
+// config/association.yaml: every key read, the shipped numbers equal to the papers' defaults in
+// types.hpp, and errors naming the file, line and key.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "sigtrack/association/association_config.hpp"
+
+namespace sigtrack::association {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
+  const char* src = std::getenv("SIGTRACK_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  auto doc = config::ConfigDocument::from_file(std::string(src) + "/config/association.yaml");
+  const auto s = load_association_settings(doc.root().section("association"));
+  doc.root().section("node").get<double>("cycle_ms", 0.0);
+  doc.root().section("node").get<double>("status_interval_ms", 0.0);
+  doc.root().section("node").get("name", "");
+  doc.root().section("node").get("deployment", "");
+  EXPECT_NO_THROW(doc.check_all_keys_used());
+  const AssociationSettings d;
+  // The papers' numbers.
+  EXPECT_EQ(s.intake.short_term_memory_ms, 2000.0);
+  EXPECT_EQ(s.intake.delay_ms, 200.0);
+  EXPECT_EQ(s.association.sync_interval_ms, 100.0);
+  EXPECT_EQ(s.formation.stream_keepalive_ms, 500.0);
+  EXPECT_EQ(s.formation.sound_max_azimuth_diff_deg, 10.0);
+  EXPECT_EQ(s.formation.face_max_distance_m, 0.40);
+  EXPECT_EQ(s.formation.stereo_max_distance_m, 0.40);
+  EXPECT_EQ(s.association.window_ms, 1000.0);
+  EXPECT_EQ(s.association.min_close_fraction, 0.5);
+  EXPECT_EQ(s.association.face_stereo_max_distance_m, 0.10);
+  EXPECT_EQ(s.deassociation.missing_ms, 3000.0);
+  EXPECT_EQ(s.deassociation.max_azimuth_diff_deg, 30.0);
+  EXPECT_EQ(s.deassociation.diverged_ms, 3000.0);
+  // The file and the struct defaults agree on ours too.
+  EXPECT_EQ(s.formation.sound_confirm_events, d.formation.sound_confirm_events);
+  EXPECT_EQ(s.formation.face_range_tolerance_rel, d.formation.face_range_tolerance_rel);
+  EXPECT_EQ(s.formation.duplicate_gate_factor, d.formation.duplicate_gate_factor);
+  EXPECT_EQ(s.formation.reliability_age_ms, d.formation.reliability_age_ms);
+  EXPECT_EQ(s.formation.position_fit_ms, d.formation.position_fit_ms);
+  EXPECT_EQ(s.intake.motor.max_extrapolation_ms, d.intake.motor.max_extrapolation_ms);
+  EXPECT_EQ(s.intake.sound_refine_window_deg, d.intake.sound_refine_window_deg);
+}
+
+TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {
+  auto doc = config::ConfigDocument::from_string(
+      "association:\n  delay_ms: 200\n  deassociation:\n    max_azimuth_diff_deg: 400\n", "a.yaml");
+  try {
+    load_association_settings(doc.root().section("association"));
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a.yaml:4"));
+    EXPECT_THAT(e.what(), HasSubstr("max_azimuth_diff_deg"));
+  }
+  auto doc2 = config::ConfigDocument::from_string(
+      "association:\n  short_term_memory_ms: 1000\n  delay_ms: 1500\n", "b.yaml");
+  try {
+    load_association_settings(doc2.root().section("association"));
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("b.yaml:3"));
+    EXPECT_THAT(e.what(), HasSubstr("delay_ms"));
+  }
+}
+
+}  // namespace
+}  // namespace sigtrack::association

@@ -1,0 +1,2 @@
+sigtrack_add_test(test_association_formation SOURCES test_stream_formation.cpp
+  DEPS sigtrack::association_formation LABELS unit TIMEOUT 60)

@@ -1,0 +1,238 @@
+// Stream formation rules (paper 1 §4.3, paper 2 §3.5), one test per rule at its edge.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/builders.hpp"
+#include "sigtrack/association/stream_formation.hpp"
+
+namespace sigtrack::association {
+namespace {
+
+using testing::face;
+using testing::s_to_ns;
+using testing::sound;
+using testing::speaker;
+using testing::stereo;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// World = body (yaw 0).
+Observation w(Observation o) {
+  o.azimuth_deg = o.body_azimuth_deg;
+  return o;
+}
+
+struct Fixture {
+  FormationSettings settings;
+  DeassociationRules deassociation;
+  StreamFormation formation{settings, deassociation};
+  void connect(Observation o) { formation.connect({w(std::move(o))}); }
+  std::size_t live() const {
+    std::size_t n = 0;
+    for (const auto& s : formation.streams()) n += s->ended() ? 0 : 1;
+    return n;
+  }
+  const Stream& stream(std::size_t i) const { return *formation.streams().at(i); }
+};
+
+// Paper 2 §3.5: "direction difference is within ±10°". A steady stream at 0°: 9° joins, 11° not.
+TEST(SoundFormation, JoinsWithin10DegreesNot11) {
+  for (const double az : {9.0, -9.0}) {
+    Fixture f;
+    for (int k = 0; k < 5; ++k) f.connect(sound(0.03 * k, 0.0));
+    f.connect(sound(0.15, az));
+    EXPECT_EQ(f.formation.streams().size(), 1U) << az;
+    EXPECT_EQ(f.stream(0).events(), 6U);
+  }
+  for (const double az : {11.0, -11.0}) {
+    Fixture f;
+    for (int k = 0; k < 5; ++k) f.connect(sound(0.03 * k, 0.0));
+    f.connect(sound(0.15, az));
+    EXPECT_EQ(f.formation.streams().size(), 2U) << az;
+  }
+}
+
+// "they have harmonic relationship": 2:1 joins; 1.05 joins, 1.07 not (tolerance 0.06).
+TEST(SoundFormation, NeedsACommonF0ByHarmonicRelation) {
+  const std::vector<std::pair<double, bool>> cases{{150.0 * 1.05, true},
+                                                   {150.0 * 1.07, false},
+                                                   {300.0, true},
+                                                   {75.0, true},
+                                                   {150.0 * 2.2, false}};
+  for (const auto& [f0, joins] : cases) {
+    Fixture f;
+    for (int k = 0; k < 5; ++k) f.connect(sound(0.03 * k, 0.0, 150.0));
+    f.connect(sound(0.15, 1.0, f0));
+    EXPECT_EQ(f.formation.streams().size(), joins ? 1U : 2U) << f0;
+  }
+}
+
+TEST(SoundFormation, HarmonicMismatchRanksOctavesBehindUnison) {
+  EXPECT_NEAR(harmonic_mismatch(150, 153, 4, 0.06), 0.02, 1e-12);
+  EXPECT_NEAR(harmonic_mismatch(150, 300, 4, 0.06), 0.06, 1e-12);  // exact octave: (2-1)·0.06
+  EXPECT_LT(harmonic_mismatch(150, 170, 4, 0.06), 0.0);
+  EXPECT_LT(harmonic_mismatch(100, 500, 4, 0.06), 0.0);  // 5:1 beyond max_n
+  EXPECT_LT(harmonic_mismatch(0, 150, 4, 0.06), 0.0);
+}
+
+// Paper 2 §3.5: "the same face ID and their distance is within 40 cm". Across the line of sight
+// at 2 m: 39 cm joins, 41 cm starts a stream.
+TEST(FaceFormation, SameIdWithin40CentimetresNot41) {
+  for (const auto& [across_m, joins] :
+       std::vector<std::pair<double, bool>>{{0.39, true}, {0.41, false}}) {
+    Fixture f;
+    f.connect(face(0.0, 0.0, 2.0, "mr_a"));
+    f.connect(face(0.15, 0.0, 2.0, "mr_a"));
+    const double az = across_m / 2.0 * 180.0 / kPi;  // mean distance × angle = across
+    f.connect(face(0.30, az, 2.0, "mr_a"));
+    EXPECT_EQ(f.formation.streams().size(), joins ? 1U : 2U) << across_m;
+  }
+}
+
+TEST(FaceFormation, AnotherIdStartsAStreamARunnerUpIdJoins) {
+  Fixture f;
+  f.connect(face(0.0, 0.0, 2.0, "mr_a"));
+  Observation other = face(0.15, 0.0, 2.0, "mr_b");
+  other.labels = {{"mr_b", 0.9}, {"guest", 0.05}, {"mr_a", 0.01}};  // mr_a third: beyond rank 2
+  f.connect(other);
+  EXPECT_EQ(f.formation.streams().size(), 2U);
+  Observation runner_up = face(0.30, 0.0, 2.0, "guest");
+  runner_up.labels = {{"guest", 0.6}, {"mr_a", 0.3}};  // an identification error
+  f.connect(runner_up);
+  EXPECT_EQ(f.formation.streams().size(), 2U);
+  EXPECT_EQ(f.stream(0).events(), 2U);
+}
+
+// Face IDs are checked over the whole stream (paper 2 §3.5): a stream started with a wrong ID
+// takes the right one after the later events vote.
+TEST(FaceFormation, IdIsReVotedOverTheStream) {
+  Fixture f;
+  Observation first = face(0.0, 0.0, 2.0, "guest");
+  first.labels = {{"guest", 0.6}, {"mr_a", 0.3}};
+  f.connect(first);
+  ASSERT_EQ(f.stream(0).label(), "guest");
+  for (int k = 1; k <= 4; ++k) {
+    Observation o = face(0.15 * k, 0.0, 2.0, "mr_a");
+    o.labels = {{"mr_a", 0.9}, {"guest", 0.05}};
+    f.connect(o);
+  }
+  ASSERT_EQ(f.formation.streams().size(), 1U);
+  EXPECT_EQ(f.stream(0).label(), "mr_a");
+  EXPECT_EQ(f.stream(0).labels().front().name, "mr_a");
+  EXPECT_GT(f.stream(0).labels().front().probability, 0.5);
+}
+
+TEST(StereoFormation, Within40CentimetresNot41) {
+  for (const auto& [d, joins] : std::vector<std::pair<double, bool>>{{2.39, true}, {2.41, false}}) {
+    Fixture f;
+    f.connect(stereo(0.0, 10.0, 2.0));
+    f.connect(stereo(0.05, 10.0, d));
+    EXPECT_EQ(f.formation.streams().size(), joins ? 1U : 2U) << d;
+  }
+}
+
+// One detection per stream and frame: two objects of one frame near a stream, the nearer joins.
+TEST(StereoFormation, OneStreamTakesOneObjectPerFrame) {
+  Fixture f;
+  f.connect(stereo(0.0, 0.0, 2.0));
+  f.formation.connect({w(stereo(0.05, 0.0, 2.3, 0)), w(stereo(0.05, 0.0, 2.05, 1))});
+  ASSERT_EQ(f.formation.streams().size(), 2U);
+  EXPECT_EQ(f.stream(0).events(), 2U);
+  EXPECT_NEAR(f.stream(1).position_at(s_to_ns(0.05)).distance_m, 2.3, 1e-9);
+}
+
+// "a speaker event is always connected to a speaker stream if any"; the stream's name is re-voted
+// ("the wrong ID can be corrected with progress of time").
+TEST(SpeakerFormation, AlwaysToTheSpeakerStreamAndItsNameIsReVoted) {
+  Fixture f;
+  f.connect(speaker(0.0, "mr_b"));
+  for (int k = 1; k <= 5; ++k) f.connect(speaker(0.2 * k, "mr_a"));
+  ASSERT_EQ(f.formation.streams().size(), 1U);
+  EXPECT_EQ(f.stream(0).events(), 6U);
+  EXPECT_EQ(f.stream(0).label(), "mr_a");
+}
+
+// Ours: an established speaker stream keeps to its speaker; another speaker's turn starts a new
+// speaker stream instead of relabelling this one (and its association stream).
+TEST(SpeakerFormation, AnotherSpeakersTurnStartsANewStream) {
+  Fixture f;
+  for (int k = 0; k < 5; ++k) f.connect(speaker(0.2 * k, "mr_a"));
+  Observation b = speaker(1.0, "mr_b");
+  b.labels = {{"mr_b", 0.8}, {"guest", 0.1}, {"mr_a", 0.05}};  // mr_a third: not this speaker
+  f.connect(b);
+  ASSERT_EQ(f.formation.streams().size(), 2U);
+  EXPECT_EQ(f.stream(0).label(), "mr_a");
+  EXPECT_EQ(f.stream(1).label(), "mr_b");
+  Observation err = speaker(1.2, "guest");
+  err.labels = {{"guest", 0.5}, {"mr_a", 0.4}};  // an identification error: mr_a runner-up
+  f.connect(err);
+  EXPECT_EQ(f.stream(0).events(), 6U);
+}
+
+// "A stream is terminated if there is no event to be connected for more than 500 ms."
+TEST(Keepalive, StreamLivesAt490MsWithoutEventsEndsAt510) {
+  for (const auto& [gap_s, ends] :
+       std::vector<std::pair<double, bool>>{{0.49, false}, {0.51, true}}) {
+    Fixture f;
+    for (int k = 0; k < 5; ++k) f.connect(sound(0.03 * k, 0.0));
+    const double last = 0.12;
+    std::vector<std::uint64_t> ended;
+    f.formation.expire(s_to_ns(last + gap_s), ended);
+    EXPECT_EQ(ended.size(), ends ? 1U : 0U) << gap_s;
+    // An event after the gap joins only a stream that still lives.
+    Fixture g;
+    for (int k = 0; k < 5; ++k) g.connect(sound(0.03 * k, 0.0));
+    g.connect(sound(last + gap_s, 0.0));
+    EXPECT_EQ(g.formation.streams().size(), ends ? 2U : 1U) << gap_s;
+  }
+}
+
+// Paper 1 §4.3: a member of an association stream keeps its place as a dormant member for 3 s.
+TEST(Keepalive, AssociationMemberStaysDormantUntil3Seconds) {
+  for (const auto& [gap_s, ends] :
+       std::vector<std::pair<double, bool>>{{2.9, false}, {3.1, true}}) {
+    Fixture f;
+    for (int k = 0; k < 5; ++k) f.connect(sound(0.03 * k, 0.0));
+    f.formation.find(f.stream(0).key())->set_association(1);
+    std::vector<std::uint64_t> ended;
+    f.formation.expire(s_to_ns(0.12 + gap_s), ended);
+    EXPECT_EQ(ended.size(), ends ? 1U : 0U) << gap_s;
+  }
+}
+
+// "If there are multiple candidates, the most reliable one is selected": an event within the
+// gate of an established stream and of a stream born a moment ago joins the established one,
+// even where it is a little nearer the young one.
+TEST(SoundFormation, MostReliableCandidateWins) {
+  Fixture f;
+  for (int k = 0; k < 40; ++k) f.connect(sound(0.03 * k, 0.0));  // 1.2 s at 0°
+  f.connect(sound(1.20, 12.0));  // outside the gate: a young stream at 12°
+  for (int k = 1; k <= 6; ++k) f.connect(sound(1.20 + 0.005 * k, 12.0));
+  ASSERT_EQ(f.formation.streams().size(), 2U);
+  ASSERT_TRUE(f.stream(1).confirmed());
+  f.connect(sound(1.25, 6.5));  // 6.5° from the old, 5.5° from the young
+  EXPECT_EQ(f.stream(0).events(), 41U);
+}
+
+TEST(Confirmation, StreamsNeedTheirTypesEventCount) {
+  Fixture f;
+  for (int k = 0; k < f.settings.sound_confirm_events - 1; ++k) f.connect(sound(0.03 * k, 0.0));
+  EXPECT_FALSE(f.stream(0).confirmed());
+  f.connect(sound(0.5, 0.0));
+  EXPECT_TRUE(f.stream(0).confirmed());
+}
+
+// Synchronisation: a stream without an event in a slot is interpolated on its regression line.
+TEST(StreamPosition, FollowsTheRegressionLineAndHoldsAfterTheBound) {
+  FormationSettings s;
+  Stream st(1, 1, w(sound(0.0, 0.0)), s);
+  for (int k = 1; k <= 15; ++k) st.add(w(sound(0.03 * k, 10.0 * 0.03 * k)));  // 10 deg/s
+  EXPECT_NEAR(st.position_at(s_to_ns(0.45)).azimuth_deg, 4.5, 1e-6);
+  EXPECT_NEAR(st.position_at(s_to_ns(0.50)).azimuth_deg, 5.0, 1e-6);  // 50 ms past the last
+  // Followed for max_extrapolation_ms (100 ms) past the last event, then held.
+  EXPECT_NEAR(st.position_at(s_to_ns(2.0)).azimuth_deg, 5.5, 1e-6);
+}
+
+}  // namespace
+}  // namespace sigtrack::association

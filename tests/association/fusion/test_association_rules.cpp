@@ -1,0 +1,260 @@
+// Association rules (paper 1 §4.3, paper 2 §3.5), one test per rule at its edge, on hand-built
+// event sequences through the engine (delay, sync ticks and all).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/driver.hpp"
+
+namespace sigtrack::association {
+namespace {
+
+using testing::Driver;
+using testing::face;
+using testing::of_kind;
+using testing::sound;
+using testing::speaker;
+using testing::stereo;
+
+constexpr double kPi = 3.14159265358979323846;
+double across_deg(double metres, double distance_m) { return metres / distance_m * 180.0 / kPi; }
+
+// Positions straight from the last event (no regression smoothing), so that the edges are exact.
+AssociationSettings exact() {
+  AssociationSettings s;
+  s.formation.position_fit_ms = 0.0;
+  s.formation.merge_duplicates = false;
+  return s;
+}
+
+std::size_t associations(const v1::StreamSnapshot& s) {
+  return of_kind(s, v1::STREAM_ASSOCIATION).size();
+}
+
+const v1::Stream* find(const v1::StreamSnapshot& snap, std::uint64_t id) {
+  for (const auto& s : snap.streams())
+    if (s.id() == id && s.state() != v1::STREAM_ENDED) return &s;
+  return nullptr;
+}
+
+// Sound–Face: within ±10° for more than 50 % of 1 s. 9° associates, 11° never does.
+TEST(LowerLevel, SoundFaceWithin10DegreesNot11) {
+  for (const auto& [az, joins] : std::vector<std::pair<double, bool>>{{9.0, true}, {11.0, false}}) {
+    Driver d(exact());
+    d.every(0.0, 3.0, 0.03, [](double t) { return sound(t, 0.0); });
+    d.every(0.0, 3.0, 0.15, [&](double t) { return face(t, az, 2.0, "mr_a"); });
+    d.process_until(2.9);
+    EXPECT_EQ(associations(d.last()), joins ? 1U : 0U) << az;
+  }
+}
+
+TEST(LowerLevel, StereoSoundWithin10DegreesNot11) {
+  for (const auto& [az, joins] :
+       std::vector<std::pair<double, bool>>{{-9.0, true}, {-11.0, false}}) {
+    Driver d(exact());
+    d.every(0.0, 3.0, 0.03, [](double t) { return sound(t, 0.0); });
+    d.every(0.0, 3.0, 0.05, [&](double t) { return stereo(t, az, 2.0); });
+    d.process_until(2.9);
+    EXPECT_EQ(associations(d.last()), joins ? 1U : 0U) << az;
+  }
+}
+
+// Face–Stereo: within 10 cm. Across the line of sight at 2 m: 9 cm associates, 11 cm not.
+TEST(LowerLevel, FaceStereoWithin10CentimetresNot11) {
+  for (const auto& [m, joins] : std::vector<std::pair<double, bool>>{{0.09, true}, {0.11, false}}) {
+    Driver d(exact());
+    d.every(0.0, 3.0, 0.15, [](double t) { return face(t, 0.0, 2.0, "mr_a"); });
+    d.every(0.0, 3.0, 0.05, [&](double t) { return stereo(t, across_deg(m, 2.0), 2.0); });
+    d.process_until(2.9);
+    EXPECT_EQ(associations(d.last()), joins ? 1U : 0U) << m;
+  }
+}
+
+// "this situation continues for more than 50% of a 1 sec period": with 10 ms sync ticks, a face
+// close to the sound for 49 ticks of the last 100 is not associated; for 51 ticks it is. It sits
+// 11° off (outside the ±10°) before, and moves to 0° (within its own 40 cm gate: 38 cm).
+TEST(LowerLevel, CloseFor51PercentOfOneSecondAssociates49DoesNot) {
+  for (const auto& [switch_s, joins] :
+       std::vector<std::pair<double, bool>>{{1.015, false}, {0.995, true}}) {
+    AssociationSettings s = exact();
+    s.association.sync_interval_ms = 10.0;
+    Driver d(s);
+    d.every(0.0, 2.0, 0.01, [](double t) { return sound(t, 0.0); });
+    d.every(0.0, 2.0, 0.01,
+            [&](double t) { return face(t, t < switch_s ? 11.0 : 0.0, 2.0, "mr_a"); });
+    d.process_until(1.5);
+    EXPECT_EQ(associations(d.last()), joins ? 1U : 0U) << switch_s;
+  }
+}
+
+// The same at the papers' 100 ms: 5 of 10 ticks (50 %) is not "more than 50 %", 6 of 10 is.
+TEST(LowerLevel, FiveOfTenTicksIsNotMoreThanHalf) {
+  for (const auto& [switch_s, joins] :
+       std::vector<std::pair<double, bool>>{{1.05, false}, {0.95, true}}) {
+    Driver d(exact());
+    d.every(0.0, 2.0, 0.01, [](double t) { return sound(t, 0.0); });
+    d.every(0.0, 2.0, 0.01,
+            [&](double t) { return face(t, t < switch_s ? 11.0 : 0.0, 2.0, "mr_a"); });
+    d.process_until(1.5);
+    EXPECT_EQ(associations(d.last()), joins ? 1U : 0U) << switch_s;
+  }
+}
+
+// Higher level: speaker and face streams with the same ID.
+TEST(HigherLevel, SpeakerAndFaceWithTheSameId) {
+  for (const auto& [name, joins] :
+       std::vector<std::pair<std::string, bool>>{{"mr_a", true}, {"mr_b", false}}) {
+    Driver d(exact());
+    d.every(0.0, 2.0, 0.2, [](double t) { return speaker(t, "mr_a"); });
+    d.every(0.0, 2.0, 0.15, [&](double t) { return face(t, 30.0, 2.0, name); });
+    d.process_until(1.0);
+    EXPECT_EQ(associations(d.last()), joins ? 1U : 0U) << name;
+  }
+}
+
+// Inter level: "When a single sound stream exists, a speaker stream is associated with it";
+// with several, "the sound stream which has the nearest start time".
+TEST(InterLevel, SpeakerWithTheOnlySoundStreamElseTheNearestStartTime) {
+  {
+    Driver d(exact());
+    d.every(0.0, 2.0, 0.03, [](double t) { return sound(t, -40.0, 110.0); });
+    d.every(1.0, 2.0, 0.2, [](double t) { return speaker(t, "mr_a"); });
+    d.process_until(1.5);
+    ASSERT_EQ(associations(d.last()), 1U);
+  }
+  Driver d(exact());
+  d.every(0.0, 4.0, 0.03, [](double t) { return sound(t, -40.0, 110.0); });
+  d.every(2.0, 4.0, 0.03, [](double t) { return sound(t, 40.0, 200.0); });
+  // The speaker starts once both sound streams are confirmed (6 events: 2.15 s).
+  d.every(2.4, 4.0, 0.2, [](double t) { return speaker(t, "ms_b"); });
+  d.process_until(3.0);
+  const auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  EXPECT_NEAR(a[0].azimuth_deg(), 40.0, 1e-6);  // with the sound stream that started at 2.0 s
+  EXPECT_NEAR(a[0].f0_hz(), 200.0, 1e-6);
+}
+
+// Contradictions: an association stream holding a sound stream takes no second one; one
+// holding no stereo stream takes a stereo stream.
+TEST(Contradiction, AssociatedStreamsOnlyWithoutCommonTypes) {
+  Driver d(exact());
+  d.every(0.0, 4.0, 0.03, [](double t) { return sound(t, 0.0, 110.0); });
+  d.every(0.0, 4.0, 0.15, [](double t) { return face(t, 2.0, 2.0, "mr_a"); });
+  d.every(1.5, 4.0, 0.03, [](double t) { return sound(t, 4.0, 200.0); });  // another voice
+  d.every(1.5, 4.0, 0.05, [](double t) { return stereo(t, 2.0, 2.0); });
+  d.process_until(3.5);
+  const auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  EXPECT_EQ(a[0].member_ids_size(), 3);  // sound 110 Hz, face, stereo; not the 200 Hz sound
+  EXPECT_NEAR(a[0].f0_hz(), 110.0, 1e-6);
+  EXPECT_GT(d.engine().stats().association.refused_contradictions, 0U);
+}
+
+// De-association when a member "has not been found for more than 3 sec": the face stops; 2.9 s
+// later it is a dormant member, 3.1 s later it has left and the association is dissolved (the
+// sound stream, alone, carries on under the association's id).
+TEST(Deassociation, MemberMissing29SecondsStaysMissing31Leaves) {
+  Driver d(exact());
+  d.every(0.0, 8.0, 0.03, [](double t) { return sound(t, 0.0); });
+  d.every(0.0, 1.5, 0.15, [](double t) { return face(t, 3.0, 2.0, "mr_a"); });
+  const double last_face = 1.35;
+  d.process_until(1.4);
+  auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  const auto id = a[0].id();
+  d.process_until(last_face + 2.9);
+  a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  const auto faces = of_kind(d.last(), v1::STREAM_FACE);
+  ASSERT_EQ(faces.size(), 1U);
+  EXPECT_EQ(faces[0].state(), v1::STREAM_DORMANT);
+  d.process_until(last_face + 3.1);
+  EXPECT_EQ(associations(d.last()), 0U);
+  const auto sounds = of_kind(d.last(), v1::STREAM_SOUND);
+  ASSERT_EQ(sounds.size(), 1U);
+  EXPECT_EQ(sounds[0].id(), id);
+}
+
+// "If the auditory and visual direction difference has been more than 30° for 3 sec, such an
+// associated stream is deassociated": the face walks away at 20°/s from 2 s; the difference
+// passes 30° after 3.5 s (first tick beyond: 3.6 s). At 2.9 s after that the association holds;
+// at 3.1 s it is undone.
+TEST(Deassociation, DirectionsApartMoreThan30DegreesFor29SecondsHoldFor31Undo) {
+  auto az = [](double t) { return t < 2.0 ? 0.0 : std::min(40.0, 20.0 * (t - 2.0)); };
+  Driver d(exact());
+  d.every(0.0, 8.0, 0.01, [](double t) { return sound(t, 0.0); });
+  d.every(0.0, 8.0, 0.01, [&](double t) { return face(t, az(t), 2.0, "mr_a"); });
+  d.process_until(1.9);
+  ASSERT_EQ(associations(d.last()), 1U);
+  d.process_until(3.6 + 2.9);
+  EXPECT_EQ(associations(d.last()), 1U);
+  d.process_until(3.6 + 3.1);
+  EXPECT_EQ(associations(d.last()), 0U);
+  EXPECT_EQ(d.engine().stats().association.members_diverged, 1U);
+}
+
+// The association stream's position comes from its most accurate live member: stereo, then
+// face, then sound (paper 2 §3.5).
+TEST(Position, FromTheMostAccurateLiveMember) {
+  Driver d(exact());
+  d.every(0.0, 6.0, 0.03, [](double t) { return sound(t, 5.0); });
+  d.every(0.0, 4.0, 0.15, [](double t) { return face(t, 0.0, 2.0, "mr_a"); });
+  d.every(0.0, 2.5, 0.05, [](double t) { return stereo(t, 1.0, 2.02); });
+  d.process_until(2.0);
+  auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  ASSERT_EQ(a[0].member_ids_size(), 3);
+  EXPECT_NEAR(a[0].azimuth_deg(), 1.0, 1e-9);  // stereo
+  EXPECT_NEAR(a[0].distance_m(), 2.02, 1e-9);
+  d.process_until(3.2);  // stereo silent for 0.75 s: dormant
+  a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  EXPECT_NEAR(a[0].azimuth_deg(), 0.0, 1e-9);  // face
+  d.process_until(4.7);                        // face silent too
+  a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  EXPECT_NEAR(a[0].azimuth_deg(), 5.0, 1e-9);  // sound
+  EXPECT_TRUE(a[0].has_distance());            // a sound stream gets distance from its partners
+}
+
+// Ours: a second sound stream of the same voice beside the first (12° off: outside the ±10°
+// gate, inside 1.5 times it) is a split of one talker's events; it ends after two ticks side by
+// side, the older stays. Another voice at the same place stays a stream of its own.
+TEST(Duplicates, OneVoiceSplitInTwoStreamsBecomesOne) {
+  for (const auto& [f0, merged] :
+       std::vector<std::pair<double, bool>>{{150.0, true}, {190.0, false}}) {
+    Driver d;
+    d.every(0.0, 3.0, 0.03, [](double t) { return sound(t, 0.0, 150.0); });
+    d.every(1.0, 3.0, 0.03, [&](double t) { return sound(t + 0.001, 12.0, f0); });
+    d.process_until(0.9);
+    const auto first = of_kind(d.last(), v1::STREAM_SOUND);
+    ASSERT_EQ(first.size(), 1U);
+    d.process_until(1.6);
+    const auto s = of_kind(d.last(), v1::STREAM_SOUND);
+    ASSERT_EQ(s.size(), merged ? 1U : 2U) << f0;
+    EXPECT_EQ(s[0].id(), first[0].id());
+  }
+}
+
+// Ids: the association takes over its oldest member's id (the track a subscriber followed);
+// that member gets a fresh one.
+TEST(Ids, AssociationContinuesTheOldestMembersId) {
+  Driver d(exact());
+  d.every(0.0, 3.0, 0.03, [](double t) { return sound(t, 0.0); });
+  d.every(0.5, 3.0, 0.15, [](double t) { return face(t, 1.0, 2.0, "mr_a"); });
+  d.process_until(0.4);
+  const auto s0 = of_kind(d.last(), v1::STREAM_SOUND);
+  ASSERT_EQ(s0.size(), 1U);
+  d.process_until(2.5);
+  const auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+  ASSERT_EQ(a.size(), 1U);
+  EXPECT_EQ(a[0].id(), s0[0].id());
+  const auto s1 = of_kind(d.last(), v1::STREAM_SOUND);
+  ASSERT_EQ(s1.size(), 1U);
+  EXPECT_NE(s1[0].id(), s0[0].id());
+  EXPECT_EQ(s1[0].association_id(), a[0].id());
+  ASSERT_NE(find(d.last(), a[0].member_ids(0)), nullptr);
+}
+
+}  // namespace
+}  // namespace sigtrack::association

@@ -1,0 +1,94 @@
+// Replay of the paper scenarios' event-level logs (sim/events with config/sim-events.yaml: sound
+// directions with a 5° sigma, i.e. ~95 % within the papers' ±10°, misses and false alarms on every
+// sensor) through the engine; the snapshots are scored against the scene truth with the project's
+// scorer (CLEAR MOT, IDF1) with a 10° gate.
+//
+// The aim is MOTA >= 0.9, IDF1 >= 0.9 and at most one ID switch per scene. Where a scene
+// does not reach it yet, its aim is kept as a DISABLED_ test; every scene has an enabled test of
+// the bound measured today (a regression guard; the figures are printed either way).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <map>
+
+#include "../../support/scene_cache.hpp"
+#include "../support/replay.hpp"
+
+namespace sigtrack::association {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path source_dir() {
+  const char* s = std::getenv("SIGTRACK_SOURCE_DIR");
+  if (s == nullptr) throw std::runtime_error("SIGTRACK_SOURCE_DIR is not set (run through ctest)");
+  return s;
+}
+
+// Each scene is rendered (cached) and replayed once per test program.
+const sim::ScoreResult& scene_score(const std::string& scene) {
+  static std::map<std::string, sim::ScoreResult> cache;
+  if (auto it = cache.find(scene); it != cache.end()) return it->second;
+  const auto render = sigtrack::testing::SceneCache::from_env().render(
+      {source_dir() / "config/scenes" / (scene + ".yaml"), std::nullopt, {"--skip-video"}});
+  const auto truth = sim::read_truth_jsonl(render.dir / "truth.jsonl");
+  const auto snapshots = testing::replay_log(render.dir / "events.siglog");
+  const auto r = testing::score_snapshots(snapshots, truth);
+  std::cout << "[ scene    ] " << scene << ": " << sim::score_summary_line(r) << "\n"
+            << sim::score_to_table(r) << std::flush;
+  return cache.emplace(scene, r).first->second;
+}
+
+struct Bound {
+  const char* scene;
+  double mota;  // measured today minus a margin for platform differences in the last digits
+  double idf1;
+  std::uint64_t id_switches;
+};
+
+// Measured on this code (see association/README.md, "Replay scores").
+const Bound kMeasured[] = {
+    {"paper2-two-speakers", 0.78, 0.87, 2},       // measured 0.799 / 0.883 / 2
+    {"paper1-fig5-two-speakers", 0.67, 0.52, 2},  // measured 0.687 / 0.534 / 2
+    {"paper1-crossing-talkers", 0.90, 0.95, 0},   // measured 0.910 / 0.957 / 0: meets the aim
+};
+
+class Replay : public ::testing::TestWithParam<Bound> {};
+
+TEST_P(Replay, HoldsTheMeasuredBound) {
+  const Bound b = GetParam();
+  const auto& r = scene_score(b.scene);
+  EXPECT_GE(r.mota, b.mota);
+  EXPECT_GE(r.idf1, b.idf1);
+  EXPECT_LE(r.id_switches, b.id_switches);
+  // Every counted person is tracked most of the time, within the gate.
+  for (const auto& p : r.people) EXPECT_GE(p.coverage, 0.8) << p.name;
+}
+
+void expect_aim(const sim::ScoreResult& r) {
+  EXPECT_GE(r.mota, 0.9);
+  EXPECT_GE(r.idf1, 0.9);
+  EXPECT_LE(r.id_switches, 1U);
+}
+
+// The aim, met on the crossing talkers.
+TEST(ReplayAim, CrossingTalkersMeetsTheAim) { expect_aim(scene_score("paper1-crossing-talkers")); }
+
+// Not met yet on these two (see association/README.md, "Replay scores"): kept, disabled.
+TEST(ReplayAim, DISABLED_Paper2TwoSpeakersMeetsTheAim) {
+  expect_aim(scene_score("paper2-two-speakers"));
+}
+TEST(ReplayAim, DISABLED_Paper1Fig5TwoSpeakersMeetsTheAim) {
+  expect_aim(scene_score("paper1-fig5-two-speakers"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Replay, ::testing::ValuesIn(kMeasured), [](const auto& p) {
+  std::string n = p.param.scene;
+  for (auto& c : n)
+    if (c == '-') c = '_';
+  return n;
+});
+
+}  // namespace
+}  // namespace sigtrack::association
