@@ -42,3 +42,6 @@ endif()
 if(SIGTRACK_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Install rules and the Debian package (cpack -G DEB).
+include(SigtrackPackaging)

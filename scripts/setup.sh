@@ -27,6 +27,9 @@ PACKAGES=(
   libwebrtc-audio-processing-dev asterisk-prompt-it-menardi-wav asterisk-core-sounds-es-wav
   xvfb libx11-dev  # sig-viewer (viewer/): virtual X server + Xlib for the window test (tests/viewer/)
   libgpiod-dev  # sig-motor (motor/): the direction GPIO through libgpiod where /dev/gpiochip* exists
+  # sig-launch (launch/): systemd-analyze verify for the unit templates; sshd and ip(8) for the
+  # launcher test across network namespaces (tests/launch/)
+  systemd openssh-server iproute2
 )
 
 missing=()

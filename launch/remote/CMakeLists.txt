@@ -1,0 +1,2 @@
+sigtrack_add_module_part(launch remote SOURCES src/node_command.cpp
+  DEPS sigtrack::launch_plan PRIVATE_DEPS fmt::fmt)
