@@ -65,6 +65,10 @@ std::vector<Hypothesis> hypotheses_from_snapshot(const v1::StreamSnapshot& snaps
   for (const auto& s : snapshot.streams()) {
     if (s.state() == v1::STREAM_ENDED) continue;
     if (s.kind() != v1::STREAM_ASSOCIATION && members.contains(s.id())) continue;
+    // A speaker stream on its own says who talks, not where (paper 2 §3.3: one speaker at a
+    // time, no direction): it is no located hypothesis, so it is neither a match nor a false
+    // positive. Inside an association stream it counts through the association's position.
+    if (s.kind() == v1::STREAM_SPEAKER) continue;
     out.push_back(Hypothesis{s.id(), s.azimuth_deg()});
   }
   return out;

@@ -49,7 +49,7 @@ struct Bound {
 
 // Measured on this code (see association/README.md, "Replay scores").
 const Bound kMeasured[] = {
-    {"paper2-two-speakers", 0.78, 0.87, 2},       // measured 0.799 / 0.883 / 2
+    {"paper2-two-speakers", 0.80, 0.87, 2},       // measured 0.813 / 0.888 / 2
     {"paper1-fig5-two-speakers", 0.67, 0.52, 2},  // measured 0.687 / 0.534 / 2
     {"paper1-crossing-talkers", 0.90, 0.95, 0},   // measured 0.910 / 0.957 / 0: meets the aim
 };

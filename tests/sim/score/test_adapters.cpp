@@ -53,6 +53,16 @@ TEST(ScoreAdapters, SnapshotExcludesMemberStreams) {
   }
 }
 
+TEST(ScoreAdapters, SpeakerStreamsAloneHaveNoDirectionToScore) {
+  v1::StreamSnapshot s;
+  add_stream(s, 3, v1::STREAM_SPEAKER, 0);  // who talks, not where: not a located hypothesis
+  add_stream(s, 4, v1::STREAM_SOUND, 30);
+  auto* assoc = add_stream(s, 8, v1::STREAM_ASSOCIATION, 31);
+  assoc->add_member_ids(9);
+  add_stream(s, 9, v1::STREAM_SPEAKER, 0);  // a member: scored through its association
+  EXPECT_EQ(ids(hypotheses_from_snapshot(s)), (std::vector<std::uint64_t>{4, 8}));
+}
+
 TEST(ScoreAdapters, CountsPerKind) {
   PersonTruth p;
   EXPECT_FALSE(counts_for(p, HypothesisKind::kStreams));  // neither speaking nor visible
