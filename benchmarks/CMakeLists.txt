@@ -68,7 +68,7 @@ if(TARGET sigtrack_association_engine AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ben
   set_target_properties(bench_association PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
-# Frames per second and latency p50/p99 of sig-face at 640x480, two faces, one core (vision/, issue 5).
+# Frames per second and latency p50/p99 of sig-face, 640x480, two faces, one core (issue 5).
 if(TARGET sigtrack_vision_pipeline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_face.cpp)
   add_executable(bench_face bench_face.cpp)
   target_link_libraries(bench_face PRIVATE sigtrack::vision_pipeline sigtrack::sim_video)

@@ -20,6 +20,13 @@ face:
   # OpenCV's worker threads for detection (ours: 1, the node shares the machine with the others
   # and the speed figures are for one core; 0 = OpenCV's default, all cores).
   opencv_threads: 1
+  # What a live camera (camera:N, v4l2:/dev/videoN) is asked for (VideoCapture properties; the
+  # driver grants its nearest mode, the log's input line tells which). ~ = the device's current
+  # mode. 640x480: the size every figure here is for (ours); 30 fps: paper 1, 2.2.
+  capture:
+    width_px: 640
+    height_px: 480
+    fps: 30
 
   detection:
     # The paper combines skin-colour extraction, correlation-based matching and multiple-scale
@@ -38,6 +45,15 @@ face:
       # face 25 px wide at 3 m is 12 px when 640x480 is scaled to 320, too small for YuNet.
       # false: one pass only (about 6x faster, faces beyond about 2.3 m are missed).
       small_face_tiles: true
+      # tiles: all six tiles every frame (7 inferences, ~9 fps on one core); tracked_mosaic: one
+      # more inference a frame, a 2x2 mosaic of 160 px full-resolution windows, one on each
+      # small face of the last frame, the others scanning the frame in turn (all tiles on a
+      # stream's first frame). Ours, see vision/README.md. tracked_mosaic is the default: about
+      # 3.7x faster than tiles (bench_face, same load), the same faces/frame there, and on the
+      # simulated walk (test_vision_sig_face) 258/260 visible frontal faces at 0.5-3 m, 0 false
+      # (tiles: 260/260). Its cost: a far face that appears is found within 8-15 frames (the
+      # scan); a still (reset()) gets all the tiles. Neither reaches 30 fps on one core.
+      small_face_strategy: tracked_mosaic
       small_face_max_px: 64
       # Tiles see bits of textures and of large faces at full resolution (ours: on simulator
       # video, small faces in tiles score 1.6-3, the false ones at most 0.95).

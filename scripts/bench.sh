@@ -7,6 +7,7 @@
 #   bash scripts/bench.sh sound      sig-sound batch mode: real-time factor on 60 s of two talkers
 #                                    (one core), and bench_audition_pipeline (per-block cost,
 #                                    frame-to-event latency p50/p99)
+#   bash scripts/bench.sh face       sig-face: fps and latency p50/p99, 640x480, two faces, one core
 # Throughput: one publisher process pinned to CPU 0, one subscriber pinned to CPU 1, ~100-byte
 # events, as fast as the publisher can go. Latency: the same pair at 10 000 events/s; latency is
 # the subscriber's receive time minus the publisher's capture stamp (same host, same monotonic clock).
@@ -138,5 +139,12 @@ EOF
   if [ -x "$BUILD/bench/bench_audition_pipeline" ]; then
     echo "== sound: AuditionPipeline::process per block and frame-to-event latency, one core (CPU 0)"
     pin 0 "$BUILD/bench/bench_audition_pipeline"
+  fi
+fi
+if [ "$what" = all ] || [ "$what" = face ]; then
+  # sig-face (issue 5): 640x480, two faces (1.5 m, 3 m), detection + identification, one core.
+  if [ -x "$BUILD/bench/bench_face" ]; then
+    echo "== face: FacePipeline::process per frame (fps, latency p50/p99), one core (CPU 0)"
+    pin 0 "$BUILD/bench/bench_face"
   fi
 fi

@@ -269,6 +269,7 @@ int run_tracker(node::NodeContext& ctx, const Options& o, const vision::VisionCo
   so.pace = o.pace.empty() ? (batch ? sources::Pace::kFast : sources::Pace::kRealtime)
                            : sources::parse_pace(o.pace);
   if (uri.scheme == sources::InputUri::Scheme::kImages) so.fps = cfg.frame_rate_hz;
+  vision::apply_capture_config(cfg.capture, uri.scheme, so);
   if (o.start_time_ns >= 0) {
     so.start_time_ns = o.start_time_ns;
   } else if (batch && uri.scheme == sources::InputUri::Scheme::kSim) {

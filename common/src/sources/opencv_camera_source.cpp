@@ -5,7 +5,8 @@
 // device stops delivering (unplugged, taken by another program); the node then reopens it with
 // back-off. Frames are stamped with the injected clock when the grab returns (V4L2's buffer
 // times are on the kernel's CLOCK_MONOTONIC, which the injected clock need not be). Pace does
-// not apply. The size is the device's current mode; VideoSourceOptions::fps is asked of it.
+// not apply. VideoSourceOptions::capture_width_px / _height_px and fps are asked of the device
+// (unset: its current mode); the size granted is that of the first frame.
 
 #include <sys/stat.h>
 
@@ -48,6 +49,11 @@ class OpencvCameraSource final : public VideoSource {
                         " does not open as a V4L2 camera (busy, or not a capture device)");
     }
     capture_.set(cv::CAP_PROP_BUFFERSIZE, kCaptureBufferFrames);
+    // Size before rate: V4L2 drivers list the rates per frame size.
+    if (options.capture_width_px) capture_.set(cv::CAP_PROP_FRAME_WIDTH, *options.capture_width_px);
+    if (options.capture_height_px) {
+      capture_.set(cv::CAP_PROP_FRAME_HEIGHT, *options.capture_height_px);
+    }
     if (options.fps) capture_.set(cv::CAP_PROP_FPS, *options.fps);
     fps_ = capture_.get(cv::CAP_PROP_FPS);
     if (!valid_fps(fps_)) fps_ = options.fps.value_or(0.0);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "sigtrack/config/config.hpp"
 #include "sigtrack/vision/face_detector.hpp"
@@ -75,6 +76,42 @@ TEST(YunetDetector, FindsSeveralFacesOfEverySizeAndNothingElse) {
   EXPECT_EQ(find_in(one_pass->detect(frame), faces[0].second), nullptr);
   EXPECT_NE(find_in(one_pass->detect(frame), faces[2].second), nullptr);
   EXPECT_TRUE(det->detect(cv::Mat()).empty());
+}
+
+TEST(YunetDetector, TrackedMosaicKeepsSmallFacesAndScansForNewOnes) {
+  YunetConfig cfg;
+  cfg.model = testing::yunet_model();
+  cfg.small_face_strategy = SmallFaceStrategy::kTrackedMosaic;
+  auto det = make_yunet_detector(cfg);
+  // Two faces 30 px wide (~3 m) moving 4 px a frame for 20 frames, and a third one appearing at
+  // frame 10 far from both.
+  int kept = 0;
+  std::optional<int> third_found_at;
+  for (int k = 0; k < 20; ++k) {
+    std::vector<std::pair<cv::Mat, cv::Rect>> faces{
+        {orl_image(7, 6), cv::Rect(40 + 4 * k, 200, 30, 37)},
+        {orl_image(8, 7), cv::Rect(300, 120 + 4 * k, 30, 37)},
+    };
+    if (k >= 10) faces.push_back({orl_image(9, 8), cv::Rect(560, 400, 30, 37)});
+    const auto found = det->detect(frame_with_faces(faces));
+    kept +=
+        (find_in(found, faces[0].second) != nullptr) + (find_in(found, faces[1].second) != nullptr);
+    if (k >= 10 && !third_found_at && find_in(found, faces[2].second) != nullptr)
+      third_found_at = k;
+    EXPECT_LE(found.size(), faces.size()) << "frame " << k << ": a false face";
+  }
+  // The tracked faces are found (the first frame by the full tiles, then in their windows) in at
+  // least 95 % of the frames, the detection requirement (39 of 40 measured: a face
+  // lost for a frame is found again by the scan).
+  EXPECT_GE(kept, 38);
+  // 640x480 is covered by 6 x 5 scan windows; with 2 cells busy tracking, 2 a frame: found within
+  // 15 frames (here within 10 = what is left of the run).
+  ASSERT_TRUE(third_found_at.has_value()) << "the scan never reached the new face";
+  // reset(): the next frame is searched whole, so a new face is found at once.
+  det->reset();
+  const std::vector<std::pair<cv::Mat, cv::Rect>> alone{
+      {orl_image(9, 8), cv::Rect(560, 40, 30, 37)}};
+  EXPECT_NE(find_in(det->detect(frame_with_faces(alone)), alone[0].second), nullptr);
 }
 
 TEST(YunetDetector, TakesGreyFrames) {

@@ -43,6 +43,10 @@ DetectionConfig load_detection_config(const config::Section& section,
     cfg.yunet.nms_iou = y->get_in_range<double>("nms_iou", cfg.yunet.nms_iou, 0.0, 1.0);
     cfg.yunet.top_k = y->get_in_range<int>("top_k", cfg.yunet.top_k, 1, 10000);
     cfg.yunet.small_face_tiles = y->get<bool>("small_face_tiles", cfg.yunet.small_face_tiles);
+    cfg.yunet.small_face_strategy =
+        y->get_choice("small_face_strategy", "tiles", {"tiles", "tracked_mosaic"}) == "tiles"
+            ? SmallFaceStrategy::kTiles
+            : SmallFaceStrategy::kTrackedMosaic;
     cfg.yunet.small_face_score_threshold = y->get_in_range<double>(
         "small_face_score_threshold", cfg.yunet.small_face_score_threshold, 0.0, 100.0);
     cfg.yunet.small_face_max_px =

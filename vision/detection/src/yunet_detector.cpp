@@ -66,37 +66,161 @@ class YunetDetector final : public FaceDetector {
     const cv::Rect fit_roi(0, 0, std::min(fitted.cols, s), std::min(fitted.rows, s));
     fitted(fit_roi).copyTo(input_(fit_roi));
     run(input_, scale, cv::Point2f(0, 0), nullptr, all);
-    // Full-resolution tiles for the small faces.
+    // Full-resolution tiles (or the tracked mosaic) for the small faces.
     if (cfg_.small_face_tiles && scale < 1.0) {
-      const auto xs = tile_starts(bgr.cols, s, cfg_.small_face_max_px);
-      auto ys = tile_starts(bgr.rows, s, cfg_.small_face_max_px);
-      std::vector<int> xs_all = xs.empty() ? std::vector<int>{0} : xs;
-      std::vector<int> ys_all = ys.empty() ? std::vector<int>{0} : ys;
-      for (int y : ys_all) {
-        for (int x : xs_all) {
-          const cv::Rect tile(x, y, std::min(s, bgr.cols - x), std::min(s, bgr.rows - y));
-          input_.setTo(cv::Scalar::all(0));
-          bgr(tile).copyTo(input_(cv::Rect(0, 0, tile.width, tile.height)));
-          run(input_, 1.0, cv::Point2f(static_cast<float>(x), static_cast<float>(y)), &tile, all,
-              bgr.size());
-        }
+      const bool new_stream = bgr.size() != last_size_;
+      if (cfg_.small_face_strategy == SmallFaceStrategy::kTiles || new_stream) {
+        all_tiles(bgr, all);
+      } else {
+        mosaic(bgr, all);
       }
     }
-    return suppress(std::move(all));
+    auto kept = suppress(std::move(all));
+    last_size_ = bgr.size();
+    tracked_.clear();
+    for (const auto& d : kept) {
+      if (d.box.width < cfg_.small_face_max_px) tracked_.push_back(d.box);
+    }
+    return kept;
+  }
+
+  void reset() override {
+    last_size_ = {};
+    tracked_.clear();
+    next_scan_ = 0;
   }
 
   std::string describe() const override {
     return "YuNet " + cfg_.model.filename().string() + " (" + std::to_string(cfg_.input_size_px) +
            " px input, score >= " + std::to_string(cfg_.score_threshold) +
            (cfg_.small_face_tiles
-                ? ", full-resolution tiles for faces < " +
-                      std::to_string(static_cast<int>(cfg_.small_face_max_px)) + " px"
+                ? std::string(cfg_.small_face_strategy == SmallFaceStrategy::kTiles
+                                  ? ", full-resolution tiles"
+                                  : ", tracked full-resolution mosaic") +
+                      " for faces < " + std::to_string(static_cast<int>(cfg_.small_face_max_px)) +
+                      " px"
                 : "") +
            ")";
   }
   DetectorKind kind() const override { return DetectorKind::kYunet; }
 
  private:
+  void all_tiles(const cv::Mat& bgr, std::vector<FaceDetection>& all) {
+    const int s = cfg_.input_size_px;
+    const auto xs = tile_starts(bgr.cols, s, cfg_.small_face_max_px);
+    const auto ys = tile_starts(bgr.rows, s, cfg_.small_face_max_px);
+    const std::vector<int> xs_all = xs.empty() ? std::vector<int>{0} : xs;
+    const std::vector<int> ys_all = ys.empty() ? std::vector<int>{0} : ys;
+    for (int y : ys_all) {
+      for (int x : xs_all) {
+        const cv::Rect tile(x, y, std::min(s, bgr.cols - x), std::min(s, bgr.rows - y));
+        input_.setTo(cv::Scalar::all(0));
+        bgr(tile).copyTo(input_(cv::Rect(0, 0, tile.width, tile.height)));
+        run(input_, 1.0, cv::Point2f(static_cast<float>(x), static_cast<float>(y)), &tile, all,
+            bgr.size());
+      }
+    }
+  }
+
+  // One inference on a 2 x 2 mosaic of full-resolution windows, each half the input wide: one
+  // centred on each small face of the last frame (at most 4), the other cells the next windows
+  // of a scan over the frame (windows overlapping by small_face_max_px, so every small face is
+  // whole in one of them). A face is kept only from the cell whose window holds it whole.
+  void mosaic(const cv::Mat& bgr, std::vector<FaceDetection>& all) {
+    const int cell = cfg_.input_size_px / 2;
+    if (scan_size_ != bgr.size()) {
+      scan_.clear();
+      auto xs = tile_starts(bgr.cols, cell, cfg_.small_face_max_px);
+      auto ys = tile_starts(bgr.rows, cell, cfg_.small_face_max_px);
+      if (xs.empty()) xs = {0};
+      if (ys.empty()) ys = {0};
+      for (int y : ys) {
+        for (int x : xs) {
+          scan_.emplace_back(x, y, std::min(cell, bgr.cols - x), std::min(cell, bgr.rows - y));
+        }
+      }
+      scan_size_ = bgr.size();
+      next_scan_ = 0;
+    }
+    std::vector<cv::Rect> windows;
+    for (const auto& box : tracked_) {
+      if (windows.size() == 4) break;
+      const cv::Point2f c(box.x + box.width / 2, box.y + box.height / 2);
+      bool covered = false;  // already whole in a window of an earlier face
+      for (const auto& w : windows) {
+        covered =
+            covered || (box.x >= w.x + kTileEdgeMargin_px && box.y >= w.y + kTileEdgeMargin_px &&
+                        box.x + box.width <= w.x + w.width - kTileEdgeMargin_px &&
+                        box.y + box.height <= w.y + w.height - kTileEdgeMargin_px);
+      }
+      if (covered) continue;
+      const int x = std::clamp(static_cast<int>(std::lround(c.x)) - cell / 2, 0,
+                               std::max(0, bgr.cols - cell));
+      const int y = std::clamp(static_cast<int>(std::lround(c.y)) - cell / 2, 0,
+                               std::max(0, bgr.rows - cell));
+      windows.emplace_back(x, y, std::min(cell, bgr.cols - x), std::min(cell, bgr.rows - y));
+    }
+    const std::size_t n_tracked = windows.size();
+    for (std::size_t i = 0; windows.size() < 4 && i < scan_.size(); ++i) {
+      windows.push_back(scan_[next_scan_]);
+      next_scan_ = (next_scan_ + 1) % scan_.size();
+    }
+    input_.setTo(cv::Scalar::all(0));
+    for (std::size_t i = 0; i < windows.size(); ++i) {
+      const cv::Rect& w = windows[i];
+      const cv::Point at(static_cast<int>(i % 2) * cell, static_cast<int>(i / 2) * cell);
+      bgr(w).copyTo(input_(cv::Rect(at.x, at.y, w.width, w.height)));
+    }
+    cv::Mat faces;
+    net_->detect(input_, faces);
+    for (int r = 0; r < faces.rows; ++r) {
+      const float* f = faces.ptr<float>(r);
+      const float cx = f[0] + f[2] / 2, cy = f[1] + f[3] / 2;
+      const auto i = static_cast<std::size_t>(std::clamp(static_cast<int>(cy) / cell, 0, 1) * 2 +
+                                              std::clamp(static_cast<int>(cx) / cell, 0, 1));
+      if (i >= windows.size()) continue;
+      const cv::Rect& w = windows[i];
+      const cv::Point2f at(static_cast<float>(i % 2) * cell, static_cast<float>(i / 2) * cell);
+      // Whole inside the window's part of its cell (edges on the frame border excepted).
+      const float left = w.x > 0 ? kTileEdgeMargin_px : -1e9f;
+      const float top = w.y > 0 ? kTileEdgeMargin_px : -1e9f;
+      const float right = w.x + w.width < bgr.cols ? kTileEdgeMargin_px : -1e9f;
+      const float bottom = w.y + w.height < bgr.rows ? kTileEdgeMargin_px : -1e9f;
+      // Cell edges inside the mosaic always count: the neighbour cell is another place.
+      const float cl = std::max(left, at.x > 0 ? kTileEdgeMargin_px : left);
+      const float ct = std::max(top, at.y > 0 ? kTileEdgeMargin_px : top);
+      if (f[0] < at.x + cl || f[1] < at.y + ct || f[0] + f[2] > at.x + w.width - right ||
+          f[1] + f[3] > at.y + w.height - bottom) {
+        continue;
+      }
+      // Hysteresis: in a window on a face of the last frame the detector's own threshold is
+      // enough (the face was seen there already); a scan cell needs the tiles' stricter one.
+      const double threshold =
+          i < n_tracked ? cfg_.score_threshold : cfg_.small_face_score_threshold;
+      if (f[2] >= cfg_.small_face_max_px || f[14] < threshold) continue;
+      append(f, 1.0, cv::Point2f(static_cast<float>(w.x) - at.x, static_cast<float>(w.y) - at.y),
+             all);
+    }
+  }
+
+  void append(const float* r, double scale, cv::Point2f offset, std::vector<FaceDetection>& out) {
+    const auto inv = static_cast<float>(1.0 / scale);
+    FaceDetection d;
+    d.box = cv::Rect2f(r[0] * inv + offset.x, r[1] * inv + offset.y, r[2] * inv, r[3] * inv);
+    d.score = r[14];
+    std::array<cv::Point2f, 5> lm;
+    for (int k = 0; k < 5; ++k) {
+      lm[static_cast<std::size_t>(k)] =
+          cv::Point2f(r[4 + 2 * k] * inv + offset.x, r[5 + 2 * k] * inv + offset.y);
+    }
+    d.landmarks = lm;
+    d.eyes = EyePair{lm[0], lm[1]};
+    if (d.eyes.image_left.x > d.eyes.image_right.x)
+      std::swap(d.eyes.image_left, d.eyes.image_right);
+    d.eyes_from_landmarks = true;
+    out.push_back(std::move(d));
+  }
+
   void run(const cv::Mat& input, double scale, cv::Point2f offset, const cv::Rect* tile,
            std::vector<FaceDetection>& out, cv::Size frame = {}) {
     cv::Mat faces;
@@ -158,6 +282,12 @@ class YunetDetector final : public FaceDetector {
   YunetConfig cfg_;
   cv::Ptr<cv::FaceDetectorYN> net_;
   cv::Mat input_;
+  // Tracked mosaic: the last frame's size and small faces, the scan windows and the next one.
+  cv::Size last_size_;
+  std::vector<cv::Rect2f> tracked_;
+  std::vector<cv::Rect> scan_;
+  cv::Size scan_size_;
+  std::size_t next_scan_ = 0;
 };
 
 }  // namespace

@@ -40,6 +40,12 @@ VisionConfig load_vision_config(const config::Section& face,
   cfg.still_padding = face.get_in_range<double>("still_padding", cfg.still_padding, 0.0, 2.0);
   cfg.opencv_threads = face.get_in_range<int>("opencv_threads", cfg.opencv_threads, 0, 256);
   const int n_best = face.get_in_range<int>("n_best_ids", 5, 1, 1000);
+  if (const auto c = face.optional_section("capture")) {
+    // Bounds: what V4L2 can describe (ours), so a typo fails at start-up, not in the driver.
+    if (c->has("width_px")) cfg.capture.width_px = c->get_in_range<int>("width_px", 0, 1, 16384);
+    if (c->has("height_px")) cfg.capture.height_px = c->get_in_range<int>("height_px", 0, 1, 16384);
+    if (c->has("fps")) cfg.capture.fps = c->get_in_range<double>("fps", 0.0, 0.01, 1000.0);
+  }
   if (const auto d = face.optional_section("detection")) {
     cfg.detection = load_detection_config(*d, data_dir);
   }
@@ -58,6 +64,16 @@ VisionConfig load_vision_config(const config::Section& face,
   return cfg;
 }
 
+void apply_capture_config(const CaptureConfig& capture, sources::InputUri::Scheme scheme,
+                          sources::VideoSourceOptions& options) {
+  if (scheme != sources::InputUri::Scheme::kCamera && scheme != sources::InputUri::Scheme::kV4l2) {
+    return;
+  }
+  options.capture_width_px = capture.width_px;
+  options.capture_height_px = capture.height_px;
+  options.fps = capture.fps;
+}
+
 std::string crop_description(const CropConfig& c) {
   return fmt::format("eyes {:.4f} of {} px apart on row {:.4f} of {} px; {}", c.eye_distance,
                      c.width_px, c.eye_row, c.height_px,
@@ -71,6 +87,7 @@ std::optional<cv::Mat> still_face_crop(const cv::Mat& image, FaceDetector& detec
       static_cast<int>(std::lround(cfg.still_padding * std::min(image.cols, image.rows)));
   cv::Mat padded;
   cv::copyMakeBorder(image, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  detector.reset();  // a still: nothing to track from the last image, search it whole
   const auto faces = filter_detections(padded, detector.detect(padded), cfg.detection);
   if (faces.empty()) return std::nullopt;
   const auto largest =

@@ -40,6 +40,11 @@ struct VideoSourceOptions {
   bool use_container_timestamps = false;
   // Image folders: how cv::imread decodes each file.
   int imread_flags = cv::IMREAD_COLOR;
+  // Live cameras (camera:, v4l2:): the capture size asked of the device (CAP_PROP_FRAME_WIDTH /
+  // _HEIGHT; the driver picks its nearest mode, size() tells the one granted); unset = the
+  // device's current mode. The frame rate asked is `fps`.
+  std::optional<int> capture_width_px;
+  std::optional<int> capture_height_px;
 };
 
 class VideoSource {

@@ -10,7 +10,8 @@
 // for frames larger than the input, again at full resolution in overlapping tiles that keep
 // only small faces (a face 25 px wide at 3 m is 12 px in the scaled view: too small for YuNet).
 //
-// Detectors load model files (their only I/O) when made; detect() is pure. Not thread-safe
+// Detectors load model files (their only I/O) when made; detect() is pure but for the YuNet
+// detector's tracked mosaic, which remembers the last frame's small faces. Not thread-safe
 // (cv::dnn nets keep state): one detector per thread.
 
 #include <filesystem>
@@ -26,6 +27,8 @@ namespace sigtrack::vision {
 
 enum class DetectorKind { kAuto, kYunet, kCascade };
 
+enum class SmallFaceStrategy { kTiles, kTrackedMosaic };
+
 struct YunetConfig {
   std::filesystem::path model;  // the ONNX file; empty or missing means "not available"
   int input_size_px = 320;      // the model's fixed input (DATA.md)
@@ -36,6 +39,13 @@ struct YunetConfig {
   // small_face_max_px found in tiles (overlapping by at least that much) are added. Off: one
   // pass only (about 6 times faster at 640 x 480, faces beyond about 2.3 m are missed).
   bool small_face_tiles = true;
+  // How the small faces are looked for (with small_face_tiles on):
+  //   kTiles: every frame in all the full-resolution tiles (7 inferences at 640 x 480);
+  //   kTrackedMosaic: one more inference a frame, a 2 x 2 mosaic of full-resolution windows half
+  //     the input wide: first one centred on each small face of the previous frame (tracking),
+  //     the remaining cells scan the frame in turn; the first frame of a stream (and after
+  //     reset()) is searched with all the tiles.
+  SmallFaceStrategy small_face_strategy = SmallFaceStrategy::kTiles;
   double small_face_max_px = 64;
   // Tiles see bits of textures and of large faces at full resolution: their boxes must score
   // this much (ours: on simulator video, small faces in tiles score 1.6-3, false ones <= 0.95).
@@ -86,6 +96,9 @@ class FaceDetector {
   virtual std::vector<FaceDetection> detect(const cv::Mat& image) = 0;
   virtual std::string describe() const = 0;
   virtual DetectorKind kind() const = 0;
+  // Forgets what earlier frames showed (detectors that track across frames): call before a frame
+  // unrelated to the last one (a still image, another stream).
+  virtual void reset() {}
 };
 
 // YuNet when cfg asks for it or (kAuto) its model file exists, else the cascade. Throws

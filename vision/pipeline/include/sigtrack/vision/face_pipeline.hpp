@@ -16,6 +16,7 @@
 #include "sigtrack/clock/clock.hpp"
 #include "sigtrack/config/config.hpp"
 #include "sigtrack/proto/sigtrack.pb.h"
+#include "sigtrack/sources/video_source.hpp"
 #include "sigtrack/vision/face_database.hpp"
 #include "sigtrack/vision/face_detector.hpp"
 #include "sigtrack/vision/face_identifier.hpp"
@@ -28,10 +29,19 @@ struct DatabaseConfig {
   double poll_interval_ms = 1000.0;           // the node looks for changes this often
 };
 
+// What a live camera (camera:N, v4l2:/dev/videoN) is asked for through VideoCapture's
+// properties; unset = the device's current mode. The driver grants its nearest mode.
+struct CaptureConfig {
+  std::optional<int> width_px;
+  std::optional<int> height_px;
+  std::optional<double> fps;
+};
+
 struct VisionConfig {
   double frame_rate_hz = 30.0;  // inputs that carry no rate (image folders) are played at it
   double still_padding = 0.2;   // enrolment from still images: see still_face_crop()
   int opencv_threads = 1;       // OpenCV's worker threads (the node shares the CPU; main sets it)
+  CaptureConfig capture;
   DetectionConfig detection;
   LocalizationConfig localization;
   IdentificationConfig identification;
@@ -40,6 +50,11 @@ struct VisionConfig {
 
 // Reads the `face` section of config/face.yaml.
 VisionConfig load_vision_config(const config::Section& face, const std::filesystem::path& data_dir);
+
+// Puts the capture request into `options` when `scheme` is a live camera (camera:, v4l2:); other
+// inputs are left alone (a file's size is its own, and options.fps would override its rate).
+void apply_capture_config(const CaptureConfig& capture, sources::InputUri::Scheme scheme,
+                          sources::VideoSourceOptions& options);
 
 // What the crops of a database must have been made with for this configuration.
 std::string crop_description(const CropConfig& crop);
