@@ -310,7 +310,8 @@ int main(int argc, char** argv) {
       "centre of gravity, triangulation)";
   program.add_options = [&](CLI::App& app) {
     app.add_option("--input", o.input,
-                   "pair:l.avi,r.avi, pair:LEFT_DIR,RIGHT_DIR, sim:scene.yaml (default: "
+                   "pair:l.avi,r.avi, pair:LEFT_DIR,RIGHT_DIR, pair:camera:0,camera:1, "
+                   "sbs:camera:0 (one side-by-side camera), sim:scene.yaml (default: "
                    "source.input)");
     app.add_option("--pace", o.pace,
                    "realtime or fast (default: fast with --events-out, else realtime)");

@@ -20,7 +20,7 @@ const char* provider(std::string_view kind, Scheme scheme) {
 const char* accepted(std::string_view kind) {
   if (kind == "audio") return "alsa:, file:, sim:";
   if (kind == "video") return "file:, images:, camera:, v4l2:, sim:";
-  return "pair:LEFT,RIGHT, sim:";
+  return "pair:LEFT,RIGHT, sbs:INPUT, sim:";
 }
 
 }  // namespace

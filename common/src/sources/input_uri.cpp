@@ -13,7 +13,7 @@ namespace {
 
 using Scheme = InputUri::Scheme;
 
-constexpr std::array<std::pair<std::string_view, Scheme>, 8> kSchemes{{
+constexpr std::array<std::pair<std::string_view, Scheme>, 9> kSchemes{{
     {"alsa", Scheme::kAlsa},
     {"file", Scheme::kFile},
     {"v4l2", Scheme::kV4l2},
@@ -22,11 +22,12 @@ constexpr std::array<std::pair<std::string_view, Scheme>, 8> kSchemes{{
     {"pair", Scheme::kPair},
     {"sim", Scheme::kSim},
     {"log", Scheme::kLog},
+    {"sbs", Scheme::kSideBySide},
 }};
 
 constexpr std::string_view kExpected =
     "alsa:DEVICE, file:PATH, v4l2:/dev/videoN, camera:N, images:DIR, pair:LEFT,RIGHT, "
-    "sim:SCENE.yaml, log:RUN.siglog|.jsonl, or an existing file or folder";
+    "sbs:INPUT, sim:SCENE.yaml, log:RUN.siglog|.jsonl, or an existing file or folder";
 
 std::optional<Scheme> lookup_scheme(std::string_view name) {
   for (const auto& [n, s] : kSchemes) {
@@ -86,6 +87,32 @@ InputUri parse_bare(std::string_view text) {
   return make(Scheme::kFile, std::string(text));
 }
 
+bool is_camera_input(Scheme scheme) {
+  return scheme == Scheme::kFile || scheme == Scheme::kImages || scheme == Scheme::kCamera ||
+         scheme == Scheme::kV4l2;
+}
+
+// sbs:INPUT: one camera input whose frames hold both images side by side.
+InputUri parse_side_by_side(std::string_view rest) {
+  if (rest.empty()) fail("sbs: needs a camera input, e.g. sbs:camera:0 or sbs:rig.avi");
+  InputUri inner;
+  try {
+    inner = parse_input_uri(rest);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("sbs: ") + e.what());
+  }
+  if (!is_camera_input(inner.scheme)) {
+    fail("sbs: '" + inner.text + "' is not a camera input; expected sbs:file:, sbs:images:, " +
+         "sbs:camera: or sbs:v4l2:");
+  }
+  InputUri uri;
+  uri.scheme = Scheme::kSideBySide;
+  uri.parts.push_back(inner.text);
+  uri.target = inner.text;
+  uri.text = "sbs:" + uri.target;
+  return uri;
+}
+
 InputUri parse_pair(std::string_view rest) {
   const auto comma = rest.find(',');
   if (comma == std::string_view::npos || rest.find(',', comma + 1) != std::string_view::npos) {
@@ -108,8 +135,7 @@ InputUri parse_pair(std::string_view rest) {
     } catch (const std::invalid_argument& e) {
       fail("pair: " + std::string(names[i]) + " side: " + e.what());
     }
-    if (side.scheme != Scheme::kFile && side.scheme != Scheme::kImages &&
-        side.scheme != Scheme::kCamera && side.scheme != Scheme::kV4l2) {
+    if (!is_camera_input(side.scheme)) {
       fail("pair: " + std::string(names[i]) + " side '" + side.text +
            "' is not a camera input; each side is file:, images:, camera: or v4l2:");
     }
@@ -125,6 +151,8 @@ InputUri parse_with_scheme(Scheme scheme, std::string_view rest) {
   switch (scheme) {
     case Scheme::kPair:
       return parse_pair(rest);
+    case Scheme::kSideBySide:
+      return parse_side_by_side(rest);
     case Scheme::kAlsa:
       if (rest.empty()) fail("alsa: needs a device name, e.g. alsa:default or alsa:hw:1,0");
       return make(scheme, std::string(rest));

@@ -9,6 +9,7 @@ namespace {
 details::BackendRegistry<StereoBackendFactory>& registry() {
   static details::BackendRegistry<StereoBackendFactory> instance{
       {InputUri::Scheme::kPair, &details::open_pair_source},
+      {InputUri::Scheme::kSideBySide, &details::open_side_by_side_source},
   };
   return instance;
 }

@@ -81,6 +81,19 @@ TEST(InputUri, MissingBarePathIsAnError) {
       [&] { parse_input_uri((dir / "nothing.wav").string()); }, "images:DIR"));
 }
 
+TEST(InputUri, SideBySideWrapsOneCameraInput) {
+  TempDir dir;
+  touch(dir / "rig.avi");
+  const auto uri = parse_input_uri("sbs:" + (dir / "rig.avi").string());
+  EXPECT_EQ(uri.scheme, Scheme::kSideBySide);
+  ASSERT_EQ(uri.parts.size(), 1u);
+  EXPECT_EQ(uri.parts[0], "file:" + (dir / "rig.avi").string());
+  EXPECT_EQ(uri.text, "sbs:" + uri.parts[0]);
+  EXPECT_EQ(parse_input_uri("sbs:camera:2").parts[0], "camera:2");
+  EXPECT_TRUE(throws_with<std::invalid_argument>([&] { parse_input_uri("sbs:sim:x.yaml"); },
+                                                 "is not a camera input"));
+}
+
 TEST(InputUri, PairHasTwoCanonicalParts) {
   TempDir dir;
   touch(dir / "left.avi");

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -66,6 +68,65 @@ TEST(PairSource, ChessboardFoldersPairByIndex) {
     EXPECT_FALSE(same_pixels(pair->left, pair->right)) << "the two cameras see differently";
   }
   EXPECT_FALSE(source->read());
+}
+
+// Writes, for each pair i, one frame with the left image beside the right one (what a
+// side-by-side stereo camera delivers), as lossless PNG so the halves can be compared exactly.
+std::filesystem::path side_by_side_folder(const TempDir& dir, int count) {
+  const auto folder = dir / "sbs";
+  std::filesystem::create_directory(folder);
+  for (int i = 1; i <= count; ++i) {
+    const auto n = std::to_string(i);
+    const cv::Mat left = cv::imread((testing::kOpencvData / ("left0" + n + ".jpg")).string());
+    const cv::Mat right = cv::imread((testing::kOpencvData / ("right0" + n + ".jpg")).string());
+    EXPECT_FALSE(left.empty() || right.empty()) << "opencv-doc's left/right images are missing";
+    cv::Mat both;
+    cv::hconcat(left, right, both);
+    cv::imwrite((folder / ("frame" + n + ".png")).string(), both);
+  }
+  return folder;
+}
+
+TEST(SideBySideSource, SplitsEachFrameIntoItsLeftAndRightHalves) {
+  TempDir dir;
+  const auto folder = side_by_side_folder(dir, 3);
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  clock::ManualClock clock;
+  const auto source = open_stereo_source(parse_input_uri("sbs:" + folder.string()), {}, clock);
+  EXPECT_EQ(source->size(), cv::Size(640, 480));  // each half of a 1280x480 frame
+  EXPECT_DOUBLE_EQ(source->fps(), kDefaultImageFolderFps);
+  for (int i = 0; i < 3; ++i) {
+    const auto pair = source->read();
+    ASSERT_TRUE(pair);
+    EXPECT_EQ(pair->index, static_cast<std::uint64_t>(i));
+    EXPECT_EQ(pair->capture_time_ns, i * 100 * clock::kNanosPerMilli);  // 10 fps
+    const auto n = std::to_string(i + 1);
+    EXPECT_TRUE(same_pixels(pair->left,
+                            cv::imread((testing::kOpencvData / ("left0" + n + ".jpg")).string())));
+    EXPECT_TRUE(same_pixels(pair->right,
+                            cv::imread((testing::kOpencvData / ("right0" + n + ".jpg")).string())));
+  }
+  EXPECT_FALSE(source->read());
+}
+
+TEST(SideBySideSource, BadInputsAreClearErrors) {
+  TempDir dir;
+  clock::ManualClock clock;
+  // An odd width cannot be split into two images of one size.
+  std::filesystem::create_directory(dir / "odd");
+  cv::imwrite((dir / "odd" / "1.png").string(), cv::Mat(4, 7, CV_8UC3, cv::Scalar(1, 2, 3)));
+  EXPECT_TRUE(throws_with<SourceError>(
+      [&] { open_stereo_source(parse_input_uri("sbs:" + (dir / "odd").string()), {}, clock); },
+      "frames are 7x4; a side-by-side frame has an even width"));
+  // Only camera inputs can be side by side.
+  EXPECT_TRUE(throws_with<std::invalid_argument>([&] { parse_input_uri("sbs:alsa:default"); },
+                                                 "is not a camera input"));
+  EXPECT_TRUE(
+      throws_with<std::invalid_argument>([&] { parse_input_uri("sbs:"); }, "needs a camera input"));
+  // A side-by-side camera that is not there names its device.
+  EXPECT_TRUE(throws_with<SourceError>(
+      [&] { open_stereo_source(parse_input_uri("sbs:camera:95"), {}, clock); },
+      "no camera at /dev/video95"));
 }
 
 TEST(PairSource, AloeStereoPair) {
@@ -143,7 +204,7 @@ TEST(StereoBackends, OnlyPairAndLaterSimAreStereoInputs) {
       "sim: input is provided by the scene simulator (sim/) (not built in this build)"));
   EXPECT_TRUE(throws_with<SourceError>(
       [&] { open_stereo_source(parse_input_uri("camera:0"), {}, clock); },
-      "camera:0 is not stereo input; stereo inputs are pair:LEFT,RIGHT, sim:"));
+      "camera:0 is not stereo input; stereo inputs are pair:LEFT,RIGHT, sbs:INPUT, sim:"));
   // A pair of cameras parses and reaches the camera backend, which names the missing device.
   EXPECT_TRUE(throws_with<SourceError>(
       [&] { open_stereo_source(parse_input_uri("pair:camera:97,camera:96"), {}, clock); },

@@ -8,6 +8,8 @@
 //   images:DIR             a folder of still images, in natural order (2.png before 10.png)
 //   pair:LEFT,RIGHT        a stereo pair; each side is itself an input (a video file, an image
 //                          folder, later a camera). Paths in a pair cannot contain ','.
+//   sbs:INPUT              a side-by-side stereo camera: one input (camera, video file or image
+//                          folder) whose every frame holds the left image beside the right one
 //   sim:SCENE.yaml         the scene simulator
 //   log:RUN.siglog|.jsonl  a recorded event log
 //
@@ -23,12 +25,12 @@
 namespace sigtrack::sources {
 
 struct InputUri {
-  enum class Scheme { kAlsa, kFile, kV4l2, kCamera, kImages, kPair, kSim, kLog };
+  enum class Scheme { kAlsa, kFile, kV4l2, kCamera, kImages, kPair, kSim, kLog, kSideBySide };
 
   Scheme scheme = Scheme::kFile;
   // Everything after "scheme:": a path, a device name or a camera index.
   std::string target;
-  // pair: only: the two sides, each in canonical form ("file:left.avi", "images:dir").
+  // pair: the two sides, sbs: the one input, each in canonical form ("file:left.avi").
   std::vector<std::string> parts;
   // Canonical form, "scheme:target" (a bare path gets its resolved scheme); for messages.
   std::string text;

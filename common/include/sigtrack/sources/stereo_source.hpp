@@ -1,7 +1,8 @@
 #pragma once
 // Stereo-pair input behind one interface. Built in: pair:LEFT,RIGHT where each side is any input
 // open_video_source() opens (a video file, an image folder; cameras once registered); frames are
-// paired by index. sim: (the simulator) registers itself with register_stereo_backend().
+// paired by index; sbs:INPUT, one side-by-side camera (or its recording) whose frames are split
+// into their left and right halves. sim: (the simulator) registers itself with register_stereo_backend().
 
 #include <cstdint>
 #include <functional>

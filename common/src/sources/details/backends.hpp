@@ -41,4 +41,9 @@ std::unique_ptr<StereoSource> open_pair_source(const InputUri& uri,
                                                const StereoSourceOptions& options,
                                                clock::Clock& clock);
 
+// side_by_side_source.cpp: sbs:
+std::unique_ptr<StereoSource> open_side_by_side_source(const InputUri& uri,
+                                                       const StereoSourceOptions& options,
+                                                       clock::Clock& clock);
+
 }  // namespace sigtrack::sources::details
