@@ -23,6 +23,10 @@ motor:
     velocity_filter_ms: 20     # first-order filter of the potentiometer's derivative: tames the
                                # ADC noise the kd term would amplify (20 ms ~ 1/(3 x 15 rad/s))
     max_step_ms: 50            # a longer gap between readings is not differentiated
+    state_velocity_window_ms: 200  # published velocity: least-squares slope of the readings over
+                               # this window; at rest ~0.25 deg/s of noise (below sig-sound's
+                               # 1 deg/s motor-noise gate), where the loop's filtered derivative
+                               # shows ~10 deg/s; a turn's velocity lags by half the window
 
   limits:
     min_yaw_deg: -90           # ours: SIG turns to people beside it, not behind it

@@ -19,6 +19,7 @@
 #include "sigtrack/motor/command_gate.hpp"
 #include "sigtrack/motor/control_config.hpp"
 #include "sigtrack/motor/controller.hpp"
+#include "sigtrack/motor/velocity_estimator.hpp"
 #include "sigtrack/node/node_main.hpp"
 #include "sigtrack/wire/messages.hpp"
 
@@ -111,7 +112,10 @@ v1::MotorState state_of(const motor::ReplaySample& r, std::uint64_t refused) {
 class Loop {
  public:
   Loop(const Settings& s, motor::MotorBackend& backend, spdlog::logger& log)
-      : backend_(backend), controller_(s.control.controller), log_(log) {}
+      : backend_(backend),
+        controller_(s.control.controller),
+        velocity_(s.control.state_velocity_window_ms),
+        log_(log) {}
 
   void command(double target_deg, clock::Nanos t) {
     if (!std::isfinite(target_deg)) {
@@ -145,7 +149,15 @@ class Loop {
         log_.info("mode {} (target {:.1f} deg)", motor::to_string(out.mode), out.target_deg);
       last_mode_ = out.mode;
     }
-    return {state_of(out, refused), reading.time_ns};
+    auto state = state_of(out, refused);
+    if (reading.valid) {
+      velocity_.add(reading.time_ns, out.yaw_deg);
+      state.set_velocity_deg_s(velocity_.velocity_deg_s());
+    } else {
+      velocity_.reset();
+      state.set_velocity_deg_s(0.0);
+    }
+    return {state, reading.time_ns};
   }
 
   void disable() {
@@ -158,6 +170,7 @@ class Loop {
  private:
   motor::MotorBackend& backend_;
   motor::PositionController controller_;
+  motor::VelocityEstimator velocity_;
   spdlog::logger& log_;
   ControlMode last_mode_ = ControlMode::kIdle;
   bool ended_ = false;

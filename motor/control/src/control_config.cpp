@@ -55,6 +55,8 @@ ControlLoopConfig load_control_config(const config::Section& motor) {
     out.period_ms = s.required_in_range<double>("period_ms", 0.1, 1000.0);
     c.velocity_filter_ms = s.required_in_range<double>("velocity_filter_ms", 0.0, 10000.0);
     c.max_step_ms = s.required_in_range<double>("max_step_ms", 0.1, 10000.0);
+    out.state_velocity_window_ms =
+        s.required_in_range<double>("state_velocity_window_ms", 1.0, 10000.0);
     if (c.max_step_ms < out.period_ms) throw s.error("max_step_ms", "must be at least period_ms");
   }
   c.max_duty = motor.required_in_range<double>("max_duty", 0.0, 1.0);

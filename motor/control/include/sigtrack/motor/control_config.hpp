@@ -10,7 +10,8 @@ namespace sigtrack::motor {
 
 struct ControlLoopConfig {
   ControllerConfig controller;
-  double period_ms = 5.0;  // control loop period (reading -> PWM)
+  double period_ms = 5.0;                   // control loop period (reading -> PWM)
+  double state_velocity_window_ms = 200.0;  // VelocityEstimator's window (published velocity)
 };
 
 // Keys: limits, potentiometer, profile, pid, feed_forward, dead_band, control, max_duty,
