@@ -46,6 +46,17 @@ association:
     duplicate_gate_factor: 1.5       # ours: "side by side" = within 1.5 x the formation gates
     duplicate_quick_ticks: 2         # ours: one voice (F0 1:1) side by side 2 ticks in a row: at once
     reliability_age_ms: 1000         # ours: "the most reliable candidate": older streams, up to 1 s
+    # Ours: two ears hear a sound at body azimuth t and at its mirror +-180 - t alike. While the
+    # body turns, the two world tracks differ (the wrong one runs at twice the turn's speed past a
+    # still source); the one a walker explains better wins by decision_margin (types.hpp).
+    front_back:
+      resolve: true
+      window_ms: 3000              # ours: the papers' 3 s (de-association): a whole turn and its ends
+      min_yaw_span_deg: 10         # ours: two 5-degree grid steps of turning in the window
+      direction_sd_deg: 5          # ours: the papers' +-10 degree for sound as two sd
+      walker_speed_sd_deg_s: 20    # ours: 0.7 m/s across the line of sight at 2 m
+      side_line_margin_deg: 10     # ours: heard within 10 degree of +-90: the test starts afresh
+      decision_margin: 9           # ours: a likelihood ratio of e^4.5 (about 90:1)
 
   # Two streams are associated when close "for more than 50% of the 1 sec period".
   association_rules:

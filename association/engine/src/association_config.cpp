@@ -64,6 +64,21 @@ AssociationSettings load_association_settings(const config::Section& a) {
         sf->get_in_range<double>("duplicate_gate_factor", f.duplicate_gate_factor, 1.0, 10.0);
     f.reliability_age_ms =
         sf->get_in_range<double>("reliability_age_ms", f.reliability_age_ms, 0.0, 6e5);
+    if (const auto fb = sf->optional_section("front_back")) {
+      f.resolve_front_back = fb->get<bool>("resolve", f.resolve_front_back);
+      f.front_back_window_ms =
+          fb->get_in_range<double>("window_ms", f.front_back_window_ms, 0.0, 6e4);
+      f.front_back_min_yaw_span_deg =
+          fb->get_in_range<double>("min_yaw_span_deg", f.front_back_min_yaw_span_deg, 0.0, 360.0);
+      f.front_back_direction_sd_deg =
+          fb->get_in_range<double>("direction_sd_deg", f.front_back_direction_sd_deg, 0.01, 90.0);
+      f.front_back_walker_speed_sd_deg_s = fb->get_in_range<double>(
+          "walker_speed_sd_deg_s", f.front_back_walker_speed_sd_deg_s, 0.01, 1000.0);
+      f.front_back_side_line_margin_deg = fb->get_in_range<double>(
+          "side_line_margin_deg", f.front_back_side_line_margin_deg, 0.0, 90.0);
+      f.front_back_decision_margin =
+          fb->get_in_range<double>("decision_margin", f.front_back_decision_margin, 0.0, 1e6);
+    }
   }
   if (const auto ar = a.optional_section("association_rules")) {
     r.window_ms = ar->get_in_range<double>("window_ms", r.window_ms, 1.0, 6e5);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace sigtrack::association {
 
@@ -34,6 +35,16 @@ bool within_face_gate(const Position& a, const Position& b, double gate_m,
 }
 
 namespace {
+// The direction behind the ears that sounds like body azimuth θ in front: mirrored about the
+// interaural axis (±90°).
+double mirrored_body_azimuth_deg(double theta_deg) {
+  return (theta_deg >= 0.0 ? 180.0 : -180.0) - theta_deg;
+}
+
+bool is_behind(double body_azimuth_deg) {
+  return std::abs(wrap_azimuth_deg(body_azimuth_deg)) > 90.0;
+}
+
 int confirm_events(Modality m, const FormationSettings& s) {
   switch (m) {
     case Modality::kSound:
@@ -75,14 +86,119 @@ void Stream::add(const Observation& o) {
   }
   if (!o.labels.empty()) vote(o.labels, o.time_ns);
   if (o.located()) {
-    double az = o.azimuth_deg;
+    double az = world_azimuth_for(o);
+    if (modality_ == Modality::kSound) behind_ = is_behind(az - o.body_yaw_deg);
     if (!points_.empty())
       az = points_.back().azimuth_deg + wrap_azimuth_deg(az - points_.back().azimuth_deg);
-    points_.push_back(Point{o.time_ns, az, o.distance_m, o.elevation_deg});
+    points_.push_back(
+        Point{o.time_ns, az, o.distance_m, o.elevation_deg, o.body_azimuth_deg, o.body_yaw_deg});
     const Nanos keep_from = last_event_ns_ - ms_to_ns(settings_->position_fit_ms);
     while (points_.size() > 1 && points_.front().t_ns < keep_from) points_.pop_front();
     refit();
+    if (modality_ == Modality::kSound && settings_->resolve_front_back) {
+      // Near the side line the two candidates meet, and a source may pass there from one side to
+      // the other (a turn brings a talker behind round to the front): the test starts afresh.
+      if (std::abs(o.body_azimuth_deg) >= 90.0 - settings_->front_back_side_line_margin_deg)
+        sides_.clear();
+      sides_.push_back(SidePoint{o.time_ns, o.body_azimuth_deg, o.body_yaw_deg});
+      const Nanos side_from = last_event_ns_ - ms_to_ns(settings_->front_back_window_ms);
+      while (sides_.size() > 1 && sides_.front().t_ns < side_from) sides_.pop_front();
+      resolve_front_back();
+    }
   }
+}
+
+double Stream::world_azimuth_for(const Observation& o) const {
+  if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located())
+    return o.azimuth_deg;
+  const double front = wrap_azimuth_deg(o.body_yaw_deg + o.body_azimuth_deg);
+  const double back =
+      wrap_azimuth_deg(o.body_yaw_deg + mirrored_body_azimuth_deg(o.body_azimuth_deg));
+  if (points_.empty()) return behind_ ? back : front;
+  const double predicted = position_at(o.time_ns).azimuth_deg;
+  return azimuth_distance_deg(back, predicted) < azimuth_distance_deg(front, predicted) ? back
+                                                                                        : front;
+}
+
+namespace {
+// The cost of a world track under a walker model: w(t) = a + b·t, the residuals with the sound's
+// direction sd, the walker's angular speed b with a zero-mean prior of sd `speed_sd` (a MAP
+// line fit; the cost is −2 log of its likelihood up to a constant common to both sides).
+double walker_track_cost(const std::vector<double>& t_s, const std::vector<double>& w_deg,
+                         double direction_sd_deg, double speed_sd_deg_s) {
+  const double n = static_cast<double>(t_s.size());
+  double mt = 0, mw = 0;
+  for (std::size_t k = 0; k < t_s.size(); ++k) {
+    mt += t_s[k];
+    mw += w_deg[k];
+  }
+  mt /= n;
+  mw /= n;
+  double stt = 0, stw = 0, sww = 0;
+  for (std::size_t k = 0; k < t_s.size(); ++k) {
+    const double dt = t_s[k] - mt, dw = w_deg[k] - mw;
+    stt += dt * dt;
+    stw += dt * dw;
+    sww += dw * dw;
+  }
+  const double var = direction_sd_deg * direction_sd_deg;
+  const double b = stw / (stt + var / (speed_sd_deg_s * speed_sd_deg_s));
+  const double rss = sww - 2.0 * b * stw + b * b * stt;
+  return rss / var + b * b / (speed_sd_deg_s * speed_sd_deg_s);
+}
+}  // namespace
+
+void Stream::resolve_front_back() {
+  // Two tracks explain the same (θ, ψ): the source in front at ψ + θ, or behind at ψ ± 180° − θ.
+  // For a still source the wrong one moves at twice the turn's speed (in front θ = φ − ψ, so its
+  // mirror's world track is 2ψ − φ ± 180°); for a walker it bends wherever the turn does. The
+  // track a walker explains better — little speed, a straight line — wins, by a margin.
+  if (sides_.size() < 3) return;
+  double yaw_lo = sides_.front().body_yaw_deg, yaw_hi = yaw_lo;
+  for (const auto& p : sides_) {
+    yaw_lo = std::min(yaw_lo, p.body_yaw_deg);
+    yaw_hi = std::max(yaw_hi, p.body_yaw_deg);
+  }
+  if (yaw_hi - yaw_lo < settings_->front_back_min_yaw_span_deg) return;
+  std::vector<double> t_s, front, back;
+  t_s.reserve(sides_.size());
+  front.reserve(sides_.size());
+  back.reserve(sides_.size());
+  for (const auto& p : sides_) {
+    t_s.push_back(static_cast<double>(p.t_ns - sides_.back().t_ns) * 1e-9);
+    const double f = p.body_yaw_deg + p.body_azimuth_deg;
+    const double b = p.body_yaw_deg + mirrored_body_azimuth_deg(p.body_azimuth_deg);
+    // Unwrapped against the previous point of the same track.
+    front.push_back(front.empty() ? f : front.back() + wrap_azimuth_deg(f - front.back()));
+    back.push_back(back.empty() ? b : back.back() + wrap_azimuth_deg(b - back.back()));
+  }
+  const double sd = settings_->front_back_direction_sd_deg;
+  const double speed_sd = settings_->front_back_walker_speed_sd_deg_s;
+  const double cost_front = walker_track_cost(t_s, front, sd, speed_sd);
+  const double cost_back = walker_track_cost(t_s, back, sd, speed_sd);
+  const double margin = settings_->front_back_decision_margin;
+  if (!behind_ && !seen_in_front_ && cost_back + margin < cost_front)
+    move_to_side(true);
+  else if (behind_ && cost_front + margin < cost_back)
+    move_to_side(false);
+}
+
+void Stream::set_seen_in_front(bool seen) {
+  seen_in_front_ = seen;
+  if (seen && behind_ && settings_->resolve_front_back) move_to_side(false);
+}
+
+void Stream::move_to_side(bool behind) {
+  // Re-place the kept points on the other candidate and fit the line again.
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    auto& p = points_[i];
+    const double body = behind ? mirrored_body_azimuth_deg(p.body_azimuth_deg) : p.body_azimuth_deg;
+    double az = wrap_azimuth_deg(p.body_yaw_deg + body);
+    if (i > 0) az = points_[i - 1].azimuth_deg + wrap_azimuth_deg(az - points_[i - 1].azimuth_deg);
+    p.azimuth_deg = az;
+  }
+  behind_ = behind;
+  refit();
 }
 
 void Stream::refit() {
@@ -125,6 +241,23 @@ void Stream::refit() {
     v0 = (sy - slope * sx) / cnt;
   };
   line(n, st, stt, sa, sta, az0_, az_slope_);
+  if (modality_ == Modality::kSound && settings_->resolve_front_back) {
+    // The same line with every kept point on the other side (see other_side_position_at).
+    double so = 0, sto = 0, prev = 0;
+    bool first = true;
+    for (const auto& p : points_) {
+      const double body =
+          behind_ ? p.body_azimuth_deg : mirrored_body_azimuth_deg(p.body_azimuth_deg);
+      double az = p.body_yaw_deg + body;
+      if (!first) az = prev + wrap_azimuth_deg(az - prev);
+      first = false;
+      prev = az;
+      const double t = static_cast<double>(p.t_ns - fit_t0_) * 1e-9;
+      so += az;
+      sto += t * az;
+    }
+    line(n, st, stt, so, sto, other_az0_, other_az_slope_);
+  }
   if (nd > 0)
     line(nd, std_, sttd, sd, stdd, dist0_, dist_slope_);
   else
@@ -143,6 +276,28 @@ Position Stream::position_at(Nanos t_ns) const {
   if (!std::isnan(dist0_)) p.distance_m = std::max(0.0, dist0_ + dist_slope_ * t);
   p.elevation_deg = elev_;
   return p;
+}
+
+Position Stream::other_side_position_at(Nanos t_ns) const {
+  Position p;
+  if (points_.empty() || std::isnan(other_az0_)) return p;
+  const Nanos lo = points_.front().t_ns;
+  const Nanos hi = fit_t0_ + ms_to_ns(settings_->max_extrapolation_ms);
+  const double t = static_cast<double>(std::clamp(t_ns, lo, hi) - fit_t0_) * 1e-9;
+  p.azimuth_deg = wrap_azimuth_deg(other_az0_ + other_az_slope_ * t);
+  return p;
+}
+
+double Stream::sound_azimuth_mismatch_deg(const Observation& o) const {
+  const double here =
+      azimuth_distance_deg(position_at(o.time_ns).azimuth_deg, world_azimuth_for(o));
+  if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located()) return here;
+  const Position other = other_side_position_at(o.time_ns);
+  if (!other.located()) return here;
+  const double front = o.body_yaw_deg + o.body_azimuth_deg;
+  const double back = o.body_yaw_deg + mirrored_body_azimuth_deg(o.body_azimuth_deg);
+  return std::min({here, azimuth_distance_deg(other.azimuth_deg, front),
+                   azimuth_distance_deg(other.azimuth_deg, back)});
 }
 
 void Stream::vote(const std::vector<Label>& labels, Nanos t_ns) {

@@ -50,7 +50,7 @@ double StreamFormation::mismatch(const Stream& s, const Observation& o) const {
       const double h = harmonic_mismatch(s.f0_hz(), o.f0_hz, formation_.max_harmonic_number,
                                          formation_.harmonic_tolerance);
       if (h < 0.0) return -1.0;
-      const double daz = azimuth_distance_deg(s.position_at(o.time_ns).azimuth_deg, o.azimuth_deg);
+      const double daz = s.sound_azimuth_mismatch_deg(o);
       if (!(daz <= formation_.sound_max_azimuth_diff_deg)) return -1.0;
       return daz / formation_.sound_max_azimuth_diff_deg + h / formation_.harmonic_tolerance;
     }

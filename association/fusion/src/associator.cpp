@@ -444,9 +444,30 @@ void Associator::tick(Nanos t_ns, std::vector<std::uint64_t>& ended) {
   higher_level(t_ns);
   deassociate_diverged(t_ns);
   update_positions(t_ns);
+  mark_sound_in_view();
   // Pair histories of streams that are gone.
   std::erase_if(pairs_,
                 [&](const auto& kv) { return tick_index_ - kv.second.last_tick > window_ticks_; });
+}
+
+void Associator::mark_sound_in_view() {
+  // A sound stream associated with a face or a stereo stream is where a camera sees a person:
+  // in front (ours: the front-back test must not move it behind when the robot follows a walker).
+  for (const auto& s : formation_.streams())
+    if (s->modality() == Modality::kSound) s->set_seen_in_front(false);
+  for (const auto& a : associations_) {
+    if (a.ended) continue;
+    bool seen = false;
+    for (const auto k : a.members)
+      if (const Stream* m = formation_.find(k);
+          m != nullptr && !m->ended() &&
+          (m->modality() == Modality::kFace || m->modality() == Modality::kStereo))
+        seen = true;
+    if (!seen) continue;
+    for (const auto k : a.members)
+      if (Stream* m = formation_.find(k); m != nullptr && m->modality() == Modality::kSound)
+        m->set_seen_in_front(true);
+  }
 }
 
 void Associator::purge_ended() {

@@ -49,8 +49,8 @@ struct Bound {
 
 // Measured on this code (see association/README.md, "Replay scores").
 const Bound kMeasured[] = {
-    {"paper2-two-speakers", 0.80, 0.87, 2},       // measured 0.813 / 0.888 / 2
-    {"paper1-fig5-two-speakers", 0.67, 0.52, 2},  // measured 0.687 / 0.534 / 2
+    {"paper2-two-speakers", 0.80, 0.90, 0},       // measured 0.818 / 0.912 / 0
+    {"paper1-fig5-two-speakers", 0.82, 0.71, 1},  // measured 0.840 / 0.727 / 1
     {"paper1-crossing-talkers", 0.90, 0.95, 0},   // measured 0.910 / 0.957 / 0: meets the aim
 };
 

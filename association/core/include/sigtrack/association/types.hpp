@@ -137,6 +137,25 @@ struct FormationSettings {
   // Two sound streams of one voice (F0 1:1) side by side this many ticks in a row are merged
   // without waiting for the window (ours; 0: off).
   int duplicate_quick_ticks = 2;
+  // Front-back ambiguity of two ears (ours; the papers' hypotheses span only ±90°): a sound at
+  // body azimuth θ is heard alike from its mirror ±180° − θ behind the robot. While the body
+  // turns, the two world tracks of a sound stream's last front_back_window_ms differ: the wrong
+  // one moves at twice the turn's speed past a still source, and bends where the turn does past a
+  // walker. Each track is scored as a walker's (a line in time; residuals of sd
+  // front_back_direction_sd_deg, speed with a prior of sd front_back_walker_speed_sd_deg_s); the
+  // stream moves to the other side when that side's cost is lower by front_back_decision_margin,
+  // once the body has turned front_back_min_yaw_span_deg within the window. Each event then
+  // joins at its candidate (θ or its mirror) nearer the stream's line. A sound stream associated
+  // with a face or stereo stream is in front.
+  bool resolve_front_back = true;
+  double front_back_window_ms = 3000.0;            // ours: the papers' 3 s of de-association
+  double front_back_min_yaw_span_deg = 10.0;       // ours: 2 x the 5° sound grid
+  double front_back_direction_sd_deg = 5.0;        // ours: the papers' ±10° for sound as 2 sd
+  double front_back_walker_speed_sd_deg_s = 20.0;  // ours: 0.7 m/s across at 2 m
+  // A sound heard within this of ±90° (where the two candidates meet, and a source passes from
+  // one side to the other) starts the test afresh (ours: 2 sd of the sound's direction).
+  double front_back_side_line_margin_deg = 10.0;
+  double front_back_decision_margin = 9.0;  // ours: a likelihood ratio of e^4.5 (~90:1)
 };
 
 struct AssociationRules {

@@ -53,6 +53,24 @@ class Stream {
 
   void add(const Observation& o);
 
+  // The world azimuth the observation has in this stream: for a sound with front-back resolution
+  // on, whichever of its two candidates (front θ, or the mirror ±180° − θ behind) is nearer the
+  // stream's line; otherwise the observation's own world azimuth.
+  double world_azimuth_for(const Observation& o) const;
+  // Where the stream's line would put it on the other side of the ears (every kept event at its
+  // mirrored candidate); not located unless a sound stream with front-back resolution on.
+  Position other_side_position_at(Nanos t_ns) const;
+  // How far a sound event is from the stream, degrees: the nearer of its line here and its line
+  // on the other side (while the body turns, the events of a source on the side the stream has
+  // not moved to yet drift away from its line at twice the turn's speed; they are still its own).
+  double sound_azimuth_mismatch_deg(const Observation& o) const;
+  // Whether the stream's source is behind the body (|body azimuth| > 90°) by its last event.
+  bool behind() const { return behind_; }
+  // Set at each sync tick: the stream shares an association with a live face or stereo stream,
+  // so a camera sees its source: it stays in front (the front-back test moves it back there).
+  void set_seen_in_front(bool seen);
+  bool seen_in_front() const { return seen_in_front_; }
+
   // Where the stream's line puts it at `t_ns`: the regression over its events of the last
   // position_fit_ms, followed at most max_extrapolation_ms past the last event (held after).
   Position position_at(Nanos t_ns) const;
@@ -67,8 +85,18 @@ class Stream {
     double azimuth_deg;  // unwrapped against the previous point
     double distance_m;
     double elevation_deg;
+    double body_azimuth_deg;  // as measured (sound: the front candidate, within ±90°)
+    double body_yaw_deg;
+  };
+  struct SidePoint {
+    Nanos t_ns;
+    double body_azimuth_deg;
+    double body_yaw_deg;
   };
   void refit();
+  // The front-back test over sides_ (see FormationSettings::resolve_front_back).
+  void resolve_front_back();
+  void move_to_side(bool behind);
   void vote(const std::vector<Label>& labels, Nanos t_ns);
 
   const FormationSettings* settings_;
@@ -84,11 +112,15 @@ class Stream {
   double f0_hz_ = 0.0;
   std::uint64_t association_ = 0;
   std::deque<Point> points_;
+  std::deque<SidePoint> sides_;  // sound: recent (θ, yaw) pairs for the front-back test
+  bool behind_ = false;
+  bool seen_in_front_ = false;
   // The fitted lines: value = v0 + slope * (t - fit_t0), seconds.
   Nanos fit_t0_ = 0;
   double az0_ = kNaN, az_slope_ = 0.0;
   double dist0_ = kNaN, dist_slope_ = 0.0;
   double elev_ = kNaN;
+  double other_az0_ = kNaN, other_az_slope_ = 0.0;
   std::vector<std::pair<std::string, double>> votes_;
   std::string label_;
 };

@@ -83,6 +83,7 @@ class Associator {
   bool may_associate(const Stream& a, const Stream& b) const;
 
  private:
+  void mark_sound_in_view();
   struct PairHistory {
     std::vector<std::uint8_t> close;  // ring of the window's ticks
     std::uint64_t last_tick = 0;      // tick index of the newest slot

@@ -1,0 +1,132 @@
+// Front-back ambiguity of two ears (FormationSettings::resolve_front_back): while the body turns,
+// a sound stream moves to the side whose world track a person explains. The events are built from
+// a source's true world azimuth φ and the body yaw ψ: the ears report θ = φ − ψ folded into ±90°
+// (a source behind at body azimuth 120° is heard at 60°), plus a deterministic ±3° jitter (inside
+// the papers' ±10° for sound).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/builders.hpp"
+#include "sigtrack/association/stream_formation.hpp"
+
+namespace sigtrack::association {
+namespace {
+
+using testing::sound;
+
+// What the two ears measure: the body azimuth folded into the front half.
+double heard_body_azimuth_deg(double world_deg, double yaw_deg) {
+  const double body = wrap_azimuth_deg(world_deg - yaw_deg);
+  if (body > 90.0) return 180.0 - body;
+  if (body < -90.0) return -180.0 - body;
+  return body;
+}
+
+Observation heard(double t_s, double world_deg, double yaw_deg, int k) {
+  Observation o = sound(t_s, heard_body_azimuth_deg(world_deg, yaw_deg) + (k % 2 ? 3.0 : -3.0));
+  o.body_yaw_deg = yaw_deg;
+  o.azimuth_deg = wrap_azimuth_deg(yaw_deg + o.body_azimuth_deg);  // the intake's front reading
+  return o;
+}
+
+struct TurningScene {
+  FormationSettings settings;
+  DeassociationRules deassociation;
+  StreamFormation formation{settings, deassociation};
+  // Events every 30 ms for `duration_s`; world(t) and yaw(t) give the scene.
+  template <class World, class Yaw>
+  void play(double duration_s, World world, Yaw yaw, const Stream** out = nullptr) {
+    for (int k = 0; 0.03 * k <= duration_s + 1e-9; ++k) {
+      const double t = 0.03 * k;
+      formation.connect({heard(t, world(t), yaw(t), k)});
+    }
+    if (out) *out = formation.streams().front().get();
+  }
+  std::size_t streams() const { return formation.streams().size(); }
+  const Stream& first() const { return *formation.streams().front(); }
+};
+
+// 1 s still, then a turn of 40° at 40°/s, then 1 s still.
+double turn_40(double t) { return t < 1.0 ? 0.0 : (t < 2.0 ? 40.0 * (t - 1.0) : 40.0); }
+
+// A still talker behind at 150° (body 150° -> 110°, heard at 30° -> 70°): the front track runs at
+// twice the turn's speed, the one behind stands still; the stream moves behind and ends at 150°
+// (±5°: the ±3° jitter and the line fit's lag), as one stream.
+TEST(FrontBack, AStillTalkerBehindIsFoundWhileTurning) {
+  TurningScene r;
+  r.play(
+      3.0, [](double) { return 150.0; }, turn_40);
+  EXPECT_EQ(r.streams(), 1U);
+  EXPECT_TRUE(r.first().behind());
+  EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.0)).azimuth_deg, 150.0, 5.0);
+}
+
+// The same turn with the talker in front at 30°: it stays in front, at 30°.
+TEST(FrontBack, AStillTalkerInFrontStaysInFront) {
+  TurningScene r;
+  r.play(
+      3.0, [](double) { return 30.0; }, turn_40);
+  EXPECT_EQ(r.streams(), 1U);
+  EXPECT_FALSE(r.first().behind());
+  EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.0)).azimuth_deg, 30.0, 5.0);
+}
+
+// A talker behind at 120° that the turn (0° -> 60°) brings round to the front (body 120° -> 60°):
+// found behind while turning, it crosses the side line and ends in front, at 120°.
+TEST(FrontBack, ATalkerTurnedToTheFrontEndsInFrontAtItsDirection) {
+  TurningScene r;
+  r.play(
+      3.5, [](double) { return 120.0; },
+      [](double t) { return t < 1.0 ? 0.0 : (t < 2.5 ? 40.0 * (t - 1.0) : 60.0); });
+  EXPECT_EQ(r.streams(), 1U);
+  EXPECT_FALSE(r.first().behind());
+  EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.5)).azimuth_deg, 120.0, 5.0);
+}
+
+// Without a turn the two sides cannot be told apart: the stream stays in front (the default).
+TEST(FrontBack, WithoutATurnTheStreamStaysInFront) {
+  TurningScene r;
+  r.play(
+      3.0, [](double) { return 150.0; }, [](double) { return 0.0; });
+  EXPECT_FALSE(r.first().behind());
+  EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.0)).azimuth_deg, 30.0, 5.0);
+}
+
+// A walker in front, followed by the body (paper 2's Mr. A walking in: 100° to 30° at 20°/s while
+// the body turns back at 7°/s) — its mirror moves slower than it does, yet it stays in front: a
+// walker explains its straight track as well, and the decision needs a clear margin.
+TEST(FrontBack, AWalkerFollowedByTheBodyStaysInFront) {
+  TurningScene r;
+  r.play(
+      3.0, [](double t) { return 90.0 - 20.0 * t; }, [](double t) { return 50.0 - 7.0 * t; });
+  EXPECT_FALSE(r.first().behind());
+  EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.0)).azimuth_deg, 30.0, 5.0);
+}
+
+// A sound stream a camera confirms (associated with a face or stereo stream) stays in front.
+TEST(FrontBack, AStreamSeenInFrontIsNotMovedBehind) {
+  TurningScene r;
+  for (int k = 0; k < 5; ++k) r.formation.connect({heard(0.03 * k, 150.0, 0.0, k)});
+  r.formation.streams().front()->set_seen_in_front(true);
+  r.play(
+      3.0, [](double) { return 150.0; }, turn_40);
+  EXPECT_FALSE(r.first().behind());
+}
+
+// Off in config: the stream follows the front reading, the mirror moving with the turn (at the
+// end yaw 40° + heard 70° = 110°, not the talker's 150°).
+TEST(FrontBack, CanBeTurnedOff) {
+  FormationSettings settings;
+  settings.resolve_front_back = false;
+  DeassociationRules deassociation;
+  StreamFormation off{settings, deassociation};
+  for (int k = 0; 0.03 * k <= 3.0 + 1e-9; ++k)
+    off.connect({heard(0.03 * k, 150.0, turn_40(0.03 * k), k)});
+  ASSERT_FALSE(off.streams().empty());
+  EXPECT_FALSE(off.streams().front()->behind());
+  EXPECT_NEAR(off.streams().front()->position_at(testing::s_to_ns(3.0)).azimuth_deg, 110.0, 5.0);
+}
+
+}  // namespace
+}  // namespace sigtrack::association
