@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The demo (issue 11): all eight nodes on the bundled default scene, closed loop, over real TCP on
 # loopback. Sets up, builds what it needs, lists the executables, prepares the face and speaker
-# databases and the scene's truth (cached in out/cache/), then runs
+# databases (cached in out/cache/), then runs
 #   sig-bag record  (every topic)        sig-association (time master, streams)
 #   sig-motor       (sim backend)        sig-attention   (focus of attention -> motor commands)
 #   sig-viewer      (headless: video + PNGs)
 #   sig-sound, sig-face, sig-speaker, sig-stereo on `--input sim:SCENE`: the live simulator renders
 #     the scene as it goes with the body yaw from sig-motor's states, all from one --start-time-ns
-# for the scene's 20 s, stops everything, and writes a report (tracking scores against the truth,
-# the focus-of-attention timeline, end-to-end latency) into out/demo/report.md and prints it.
+# for the scene's 20 s, stops everything, and writes a report (tracking scores against the truth
+# seen from the body as it turned, the focus-of-attention timeline, end-to-end latency) into
+# out/demo/report.md and prints it.
 #
 # Environment: SIGTRACK_BUILD_DIR (default build), SIGTRACK_DEMO_SCENE (default the paper-2 scene),
 # SIGTRACK_DEMO_DEPLOYMENT (default config/deployment.yaml), SIGTRACK_DEMO_BIN (use the
@@ -116,15 +117,6 @@ if stale "$speakers" "$SIGTRACK_CONFIG_DIR/speaker.yaml" ||
   echo "  speaker database $speakers: UBM on June, IvrvoiceRU, Menardi; mr_a = Carlo, mr_b = Allison"
 else
   echo "  speaker database $speakers (cached)"
-fi
-truth_dir=$cache/truth-$(basename "$scene" .yaml)
-if stale "$truth_dir/truth.jsonl" "$bin/sig-scene" "$scene"; then
-  rm -rf "$truth_dir"
-  "$bin/sig-scene" render "$scene" --out "$truth_dir" --skip-video >"$cache/truth.log" 2>&1 ||
-    die "sig-scene render failed: $cache/truth.log"
-  echo "  scene truth $truth_dir/truth.jsonl (sig-scene render --skip-video)"
-else
-  echo "  scene truth $truth_dir/truth.jsonl (cached)"
 fi
 duration_s=$(sed -n 's/^duration_s: *\([0-9.]*\).*/\1/p' "$scene")
 [ -n "$duration_s" ] || die "$scene: no duration_s"
@@ -298,13 +290,17 @@ echo "  all nodes stopped"
 "$bin/sig-bag" info "$out/run.siglog" >"$out/run-info.txt" 2>>"$out/logs/convert.log" || true
 # The snapshots in scene time (capture time minus the start) for sig-score against the truth.
 python3 scripts/demo/report.py scene-time "$out/run.jsonl" "$start_ns" "$out/snapshots-scene.jsonl"
-"$bin/sig-score" --truth "$truth_dir/truth.jsonl" --events "$out/snapshots-scene.jsonl" \
+# The truth seen from the body as it really turned (the recorded motor states), not the script.
+"$bin/sig-scene" truth "$scene" --motor-log "$out/run.siglog" --start-time-ns "$start_ns" \
+  --out "$out/truth-closed-loop.jsonl" >"$out/logs/truth.log" 2>&1 ||
+  die "sig-scene truth failed: $out/logs/truth.log"
+"$bin/sig-score" --truth "$out/truth-closed-loop.jsonl" --events "$out/snapshots-scene.jsonl" \
   --kind streams --json "$out/score-streams.json" >"$out/score-streams.txt" 2>"$out/logs/score.log" ||
   die "sig-score failed: $out/logs/score.log"
 t_end=$(date +%s.%N)
 python3 scripts/demo/report.py report --log "$out/run.jsonl" --start-ns "$start_ns" \
   --duration-s "$duration_s" --scene "$scene" --deployment "$deployment" \
-  --score "$out/score-streams.txt" --truth "$truth_dir/truth.jsonl" --delay-ms "${delay_ms:-200}" \
+  --score "$out/score-streams.txt" --truth "$out/truth-closed-loop.jsonl" --delay-ms "${delay_ms:-200}" \
   --note "$demo_note" --out-dir "$out" \
   --wall-s "$(python3 -c "print(round($t_end - $t_begin, 1))")" >"$out/report.md"
 echo

@@ -157,9 +157,9 @@ def report(a):
     with open(a.score, encoding="utf-8") as f:
         out.append(f.read().rstrip())
     out.append("```")
-    out.append("The truth's people are at their scripted positions (world frame, independent of "
-               "the body's yaw); its `in_view` flags follow the scene's open-loop body yaw, "
-               "not the closed-loop one.")
+    out.append("The truth's people are at their scripted positions (world frame); what is in "
+               "view follows the body as it turned in this run (`sig-scene truth --motor-log`: "
+               "the recorded motor states), not the scene's scripted yaw.")
     out.append("")
 
     # ------------------------------------------------------------ timeline

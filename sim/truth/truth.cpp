@@ -117,6 +117,37 @@ std::vector<TruthFrame> compute_truth(const Scene& scene, double step_s) {
   return frames;
 }
 
+double interpolate_yaw_deg(const std::vector<YawSample>& yaw, double t_s) {
+  if (yaw.empty()) throw std::invalid_argument("interpolate_yaw_deg: no yaw samples");
+  if (t_s <= yaw.front().t_s) return yaw.front().yaw_deg;
+  if (t_s >= yaw.back().t_s) return yaw.back().yaw_deg;
+  const auto hi = std::upper_bound(yaw.begin(), yaw.end(), t_s,
+                                   [](double t, const YawSample& s) { return t < s.t_s; });
+  const auto lo = hi - 1;
+  const double span = hi->t_s - lo->t_s;
+  const double step = std::remainder(hi->yaw_deg - lo->yaw_deg, 360.0);
+  const double a = span > 0.0 ? (t_s - lo->t_s) / span : 1.0;
+  return std::remainder(lo->yaw_deg + a * step, 360.0);
+}
+
+std::vector<TruthFrame> compute_truth_for_yaw(const Scene& scene, const std::vector<YawSample>& yaw,
+                                              double step_s) {
+  if (!(step_s > 0.0)) throw std::invalid_argument("compute_truth_for_yaw: step must be positive");
+  if (yaw.empty()) throw std::invalid_argument("compute_truth_for_yaw: no yaw samples");
+  for (std::size_t i = 1; i < yaw.size(); ++i)
+    if (yaw[i].t_s < yaw[i - 1].t_s)
+      throw std::invalid_argument("compute_truth_for_yaw: yaw samples out of time order at " +
+                                  std::to_string(yaw[i].t_s) + " s");
+  std::vector<TruthFrame> frames;
+  const auto n = static_cast<long>(std::floor(scene.duration_s / step_s + 1e-9));
+  frames.reserve(static_cast<std::size_t>(n + 1));
+  for (long k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) * step_s;
+    frames.push_back(truth_at(scene, t, interpolate_yaw_deg(yaw, t)));
+  }
+  return frames;
+}
+
 namespace {
 
 nlohmann::json to_json(const TruthFrame& f) {

@@ -13,8 +13,16 @@
 // own `events:` section, then an `events:` section of --config FILE and --events.x.y overrides.
 // --seed N replaces the scene's seed. The same scene, seed and options give the same bytes in
 // every file (the WAV has no PEAK chunk: libsndfile stamps it with the wall-clock time).
+//
+//   sig-scene truth config/scenes/paper2-two-speakers.yaml --motor-log run.siglog
+//       --start-time-ns N --out truth.jsonl
+//
+// writes the truth of a closed-loop run: the people where the scene puts them, seen from the body
+// yaw the run's motor states give (capture time − N = scene time; linear between states), so
+// that "in view" and "face visible" follow the body as it really turned, not the scene's script.
 #include <sndfile.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -39,6 +47,8 @@ struct Options {
   int channels = 4;
   bool skip_video = false;
   std::optional<std::uint64_t> seed;
+  std::string motor_log;
+  std::int64_t start_time_ns = 0;
 };
 
 void write_wav(const fs::path& path, const std::vector<float>& interleaved, int channels,
@@ -126,11 +136,53 @@ int run_render(node::NodeContext& ctx, const Options& o) {
   return 0;
 }
 
+// The body yaw of every motor state in a log, in scene time, time-ordered.
+std::vector<sim::YawSample> read_yaw_samples(const std::string& path, std::int64_t start_ns) {
+  auto reader = eventlog::open_log_reader(path);
+  std::vector<sim::YawSample> yaw;
+  while (auto record = reader->next()) {
+    if (record->type != v1::MOTOR_STATE) continue;
+    v1::MotorState m;
+    if (!m.ParseFromString(record->payload))
+      throw std::runtime_error(path + ": record " + std::to_string(reader->records_read()) +
+                               " is not a motor state");
+    yaw.push_back(
+        {static_cast<double>(m.header().capture_time_ns() - start_ns) * 1e-9, m.body_yaw_deg()});
+  }
+  if (reader->error()) throw std::runtime_error(reader->error()->message());
+  if (yaw.empty()) throw std::runtime_error(path + ": no motor states (body yaw) in the log");
+  std::stable_sort(yaw.begin(), yaw.end(),
+                   [](const sim::YawSample& a, const sim::YawSample& b) { return a.t_s < b.t_s; });
+  return yaw;
+}
+
+int run_truth(node::NodeContext& ctx, const Options& o) {
+  sim::SceneOptions scene_options;
+  scene_options.event_defaults = sim::load_event_noise_file(sim::default_event_noise_file());
+  const auto scene = sim::load_scene(o.scene, scene_options);
+  ctx.check_params();
+  const auto yaw = read_yaw_samples(o.motor_log, o.start_time_ns);
+  ctx.log().info("{}: {} motor states, scene time {:.2f} s to {:.2f} s", o.motor_log, yaw.size(),
+                 yaw.front().t_s, yaw.back().t_s);
+  if (yaw.back().t_s < 0.0 || yaw.front().t_s > scene.duration_s)
+    ctx.log().warn(
+        "the motor states lie outside the scene's 0 to {:.1f} s: is --start-time-ns right?",
+        scene.duration_s);
+  const auto truth = sim::compute_truth_for_yaw(scene, yaw);
+  const fs::path out(o.out);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  sim::write_truth_jsonl(out, truth);
+  ctx.log().info("wrote {} truth frames for the recorded body yaw to {}", truth.size(),
+                 out.string());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
   CLI::App* render = nullptr;
+  CLI::App* truth = nullptr;
   node::NodeProgram program;
   program.program = "sig-scene";
   program.node = "scene";
@@ -149,7 +201,24 @@ int main(int argc, char** argv) {
     render->add_flag("--skip-video", o.skip_video,
                      "Leave out the camera and stereo videos and the disparity images");
     render->add_option("--seed", o.seed, "Seed of every random draw (default: the scene's)");
+    truth = app.add_subcommand(
+        "truth", "Write a scene's truth for the body yaw of a recorded (closed-loop) run");
+    truth->add_option("scene", o.scene, "Scene file (config/scenes/*.yaml)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    truth
+        ->add_option("--motor-log", o.motor_log,
+                     "Event log (.siglog or .jsonl) with the run's motor states")
+        ->required()
+        ->check(CLI::ExistingFile);
+    truth
+        ->add_option("--start-time-ns", o.start_time_ns,
+                     "Capture time of the scene's time 0 in the log (the demo's start_time_ns)")
+        ->capture_default_str();
+    truth->add_option("--out,-o", o.out, "Output truth file (.jsonl)")->required();
   };
-  program.run = [&](node::NodeContext& ctx) { return run_render(ctx, o); };
+  program.run = [&](node::NodeContext& ctx) {
+    return truth->parsed() ? run_truth(ctx, o) : run_render(ctx, o);
+  };
   return node::run_node_main(argc, argv, program);
 }

@@ -217,5 +217,37 @@ TEST(Paper2Scene, TimelineOfTheStory) {
   EXPECT_TRUE(at(19.9).people[1].face_visible);
 }
 
+// Closed loop: the truth follows the recorded body yaw, not the scene's script (0° -> 30° over
+// 5 s). The recorded body stays at 0° until 4 s, then turns to 80° at 5 s: Bob (world 90°) comes
+// into view (hfov 60°) once the body passes 60°, i.e. after 4.75 s; by the script he never does.
+TEST_F(Truth, ClosedLoopTruthFollowsTheRecordedYaw) {
+  const Scene s = load(std::string(kBaseScene));
+  const std::vector<YawSample> yaw{{-1.0, 0.0}, {4.0, 0.0}, {5.0, 80.0}};
+  const auto frames = compute_truth_for_yaw(s, yaw);
+  ASSERT_EQ(frames.size(), 1001U);                     // 10 s every 10 ms
+  EXPECT_NEAR(frames[300].body_yaw_deg, 0.0, kExact);  // the script says 18°
+  const auto& at45 = frames[450];
+  EXPECT_NEAR(at45.body_yaw_deg, 40.0, kExact);
+  EXPECT_NEAR(at45.people[1].world_azimuth_deg, 90.0, kHand);
+  EXPECT_NEAR(at45.people[1].body_azimuth_deg, 50.0, kHand);
+  EXPECT_FALSE(frames[470].people[1].in_view);                            // body 56°: Bob at +34°
+  EXPECT_TRUE(frames[480].people[1].in_view);                             // body 64°: Bob at +26°
+  EXPECT_FALSE(truth_at(s, 4.8, body_yaw_at(s, 4.8)).people[1].in_view);  // the script's view
+  EXPECT_NEAR(frames[900].body_yaw_deg, 80.0, kExact);  // held after the last sample
+}
+
+TEST(YawInterpolation, TakesTheShortWayThrough180Degrees) {
+  const std::vector<YawSample> yaw{{0.0, 170.0}, {1.0, -170.0}};
+  EXPECT_NEAR(std::abs(interpolate_yaw_deg(yaw, 0.5)), 180.0, kExact);
+  EXPECT_NEAR(interpolate_yaw_deg(yaw, 0.25), 175.0, kExact);
+  EXPECT_THROW(interpolate_yaw_deg({}, 0.0), std::invalid_argument);
+}
+
+TEST_F(Truth, ClosedLoopTruthRefusesUnorderedSamples) {
+  const Scene s = load(std::string(kBaseScene));
+  EXPECT_THROW(compute_truth_for_yaw(s, {{1.0, 0.0}, {0.5, 0.0}}), std::invalid_argument);
+  EXPECT_THROW(compute_truth_for_yaw(s, {}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sigtrack::sim

@@ -43,6 +43,19 @@ TruthFrame truth_at(const Scene& scene, double t_s, double body_yaw_deg);
 // Open loop: frames at 0, 10 ms, ... up to the duration, body yaw from the scene's key-frames.
 std::vector<TruthFrame> compute_truth(const Scene& scene, double step_s = kTruthStep_s);
 
+// A body yaw measured at a time (scene seconds), e.g. a closed-loop run's motor states.
+struct YawSample {
+  double t_s = 0.0;
+  double yaw_deg = 0.0;
+};
+// Closed loop: frames at 0, 10 ms, ... up to the duration, the body yaw linearly interpolated
+// between the samples (held before the first and after the last; unwrapped, so a turn through
+// ±180° interpolates the short way). The samples must be in time order and not empty.
+std::vector<TruthFrame> compute_truth_for_yaw(const Scene& scene, const std::vector<YawSample>& yaw,
+                                              double step_s = kTruthStep_s);
+// The yaw of such samples at `t_s` (see above).
+double interpolate_yaw_deg(const std::vector<YawSample>& yaw, double t_s);
+
 // True if the floor-plane segment a→b crosses the occluder where the occluder is taller than the
 // line of sight (which rises linearly from za_m at a to zb_m at b).
 bool blocks_line_of_sight(const Occluder& occluder, double ax_m, double ay_m, double za_m,
