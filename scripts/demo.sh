@@ -13,7 +13,9 @@
 #
 # Environment: SIGTRACK_BUILD_DIR (default build), SIGTRACK_DEMO_SCENE (default the paper-2 scene),
 # SIGTRACK_DEMO_DEPLOYMENT (default config/deployment.yaml), SIGTRACK_DEMO_BIN (use the
-# executables of this folder and build nothing), SIGTRACK_DEMO_SKIP_SETUP=1 (no apt step).
+# executables of this folder and build nothing), SIGTRACK_DEMO_SKIP_SETUP=1 (no apt step),
+# SIGTRACK_DEMO_DELAY_MS (association's processing delay, default 400), SIGTRACK_DEMO_LEAD_S,
+# SIGTRACK_DEMO_STEREO_FPS, SIGTRACK_CACHE_DIR (default out/cache).
 # Output: out/demo/ (viewer video + PNGs, run.siglog + run.jsonl, logs/, report.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,141 +56,30 @@ for t in "${targets[@]}"; do
 done
 
 out=out/demo
-cache=out/cache
 rm -rf "$out"
-mkdir -p "$out/logs" "$out/png" "$cache"
+mkdir -p "$out/logs" "$out/png"
 
 # ---------------------------------------------------------------- prerequisites (cached)
-# A cache entry is rebuilt when one of its inputs is newer.
-stale() {  # stale TARGET DEPENDENCY...
-  [ -e "$1" ] || return 0
-  local t=$1
-  shift
-  for d in "$@"; do [ "$d" -nt "$t" ] && return 0; done
-  return 1
-}
-lists_mr_b() {  # lists_mr_b COMMAND...: the database lists both people (read whole: no SIGPIPE)
-  local listing
-  listing=$("$@" 2>/dev/null) || return 1
-  grep -qw mr_a <<<"$listing" && grep -qw mr_b <<<"$listing"
-}
+# shellcheck source=scripts/lib/prereqs.sh
+source "$root/scripts/lib/prereqs.sh"
 echo
 echo "== prerequisites (cached in $cache/)"
-orl=$SIG_DATA_DIR/data/orl_faces
-faces=$cache/faces.db
-# The databases are kept while their parameter file is unchanged and the program still reads them.
-if stale "$faces" "$SIGTRACK_CONFIG_DIR/face.yaml" ||
-  ! lists_mr_b "$bin/sig-face" --db "$faces" list; then
-  [ -d "$orl" ] ||
-    die "$orl is missing: set SIG_DATA_DIR to the folder holding data/orl_faces (DATA.md)"
-  rm -f "$faces"
-  # Images 1..5 of a subject are for enrolment; the scene shows 6..10 (its header comment).
-  {
-    "$bin/sig-face" --db "$faces" enroll --name mr_a "$orl"/s5/{1,2,3,4,5}.pgm &&
-      "$bin/sig-face" --db "$faces" enroll --name mr_b "$orl"/s12/{1,2,3,4,5}.pgm
-  } >"$cache/face-enroll.log" 2>&1 || {
-    rm -f "$faces"
-    die "face enrolment failed: $cache/face-enroll.log"
-  }
-  echo "  face database $faces: mr_a = ORL s5 1..5, mr_b = ORL s12 1..5"
-else
-  echo "  face database $faces (cached)"
-fi
-snd=/usr/share/asterisk/sounds
-speakers=$cache/speakers.db
-if stale "$speakers" "$SIGTRACK_CONFIG_DIR/speaker.yaml" ||
-  ! lists_mr_b "$bin/sig-speaker" --db "$speakers" list; then
-  for v in fr_CA_f_June ru_RU_f_IvrvoiceRU it_IT_f_Menardi it_IT_m_Carlo en_US_f_Allison; do
-    [ -d "$snd/$v" ] || die "$snd/$v is missing: install the Asterisk voices (scripts/setup.sh)"
-  done
-  rm -f "$speakers"
-  # The background model on the voices nobody in the scene has; mr_a and mr_b enrolled on the
-  # first 5 minutes of Carlo's and Allison's files (the enrolment rule of sim/README.md: files in
-  # byte order of their path; the scene only uses files that start after 300 s).
-  {
-    "$bin/sig-speaker" --db "$speakers" train-ubm --max-seconds 300 \
-      "$snd/fr_CA_f_June" "$snd/ru_RU_f_IvrvoiceRU" "$snd/it_IT_f_Menardi" &&
-      "$bin/sig-speaker" --db "$speakers" enroll --name mr_a --max-seconds 300 "$snd/it_IT_m_Carlo" &&
-      "$bin/sig-speaker" --db "$speakers" enroll --name mr_b --max-seconds 300 "$snd/en_US_f_Allison"
-  } >"$cache/speaker-enroll.log" 2>&1 || {
-    rm -f "$speakers"
-    die "speaker database failed: $cache/speaker-enroll.log"
-  }
-  echo "  speaker database $speakers: UBM on June, IvrvoiceRU, Menardi; mr_a = Carlo, mr_b = Allison"
-else
-  echo "  speaker database $speakers (cached)"
-fi
+# Faces: images 1..5 of ORL s5 (mr_a) and s12 (mr_b) are for enrolment; the scene shows 6..10.
+# Voices: the background model on the voices nobody in the scene has (June, IvrvoiceRU, Menardi);
+# mr_a and mr_b enrolled on the first 5 minutes of Carlo's and Allison's files (the scene only uses
+# files that start after 300 s). Kept while their parameter file is unchanged.
+prepare_databases
+echo "  face database $faces: mr_a = ORL s5 1..5, mr_b = ORL s12 1..5"
+echo "  speaker database $speakers: UBM on June, IvrvoiceRU, Menardi; mr_a = Carlo, mr_b = Allison"
 duration_s=$(sed -n 's/^duration_s: *\([0-9.]*\).*/\1/p' "$scene")
 [ -n "$duration_s" ] || die "$scene: no duration_s"
 
 # ---------------------------------------------------------------- the nodes
-declare -A pids=()
-order=()
-cleanup() {
-  local n
-  for n in "${order[@]}"; do
-    kill -TERM "${pids[$n]}" 2>/dev/null || true
-  done
-  for n in "${order[@]}"; do
-    # A node that has not stopped 5 s after SIGTERM is killed.
-    for _ in $(seq 50); do kill -0 "${pids[$n]}" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "${pids[$n]}" 2>/dev/null || true
-    wait "${pids[$n]}" 2>/dev/null || true
-  done
-  order=()
-}
+# shellcheck source=scripts/lib/nodes.sh
+source "$root/scripts/lib/nodes.sh"
 trap 'cleanup' EXIT
 trap 'echo "demo: interrupted" >&2; exit 130' INT TERM
-
-port_of() {  # the node's port in the deployment file (flow or block style)
-  python3 "$root/scripts/demo/deployment_port.py" "$deployment" "$1"
-}
-for n in bag association motor attention viewer sound face speaker stereo; do
-  p=$(port_of "$n")
-  if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
-    die "port $p (node $n) is in use: stop what listens there or give SIGTRACK_DEMO_DEPLOYMENT"
-  fi
-done
-
-start_node() {  # start_node NAME PROGRAM ARGS...
-  local name=$1 prog=$2
-  shift 2
-  "$bin/$prog" --deployment "$deployment" --name "$name" "$@" \
-    >"$out/logs/$name.out" 2>"$out/logs/$name.log" &
-  pids[$name]=$!
-  order=("$name" "${order[@]}")  # stopped in reverse start order
-}
-# Waits until the node's log has a line matching PATTERN (default: it publishes, i.e. its port is
-# open), or fails at once if the node died.
-await_log() {  # await_log NAME [PATTERN] [TIMEOUT_S]
-  local name=$1 pattern=${2:-publishing on} limit=${3:-30} i
-  for ((i = 0; i < limit * 20; i++)); do
-    grep -q -- "$pattern" "$out/logs/$name.log" 2>/dev/null && return 0
-    kill -0 "${pids[$name]}" 2>/dev/null || {
-      tail -n 5 "$out/logs/$name.log" >&2
-      die "node $name died while starting (log: $out/logs/$name.log)"
-    }
-    sleep 0.05
-  done
-  die "node $name: no '$pattern' in its log after $limit s (log: $out/logs/$name.log)"
-}
-how_ended() {  # how_ended STATUS: "exited with status N" or "was killed by signal NAME"
-  if [ "$1" -gt 128 ]; then
-    echo "was killed by signal $(kill -l $(($1 - 128)))"
-  else
-    echo "exited with status $1"
-  fi
-}
-check_alive() {
-  local n
-  for n in "$@"; do
-    if ! kill -0 "${pids[$n]}" 2>/dev/null; then
-      wait "${pids[$n]}" && rc=0 || rc=$?
-      tail -n 5 "$out/logs/$n.log" >&2
-      die "node $n $(how_ended "$rc") during the run (log: $out/logs/$n.log)"
-    fi
-  done
-}
+check_ports_free bag association motor attention viewer sound face speaker stereo
 
 echo
 echo "== the nodes ($(basename "$deployment"), loopback TCP): logs in $out/logs/"
@@ -198,7 +89,11 @@ echo "== the nodes ($(basename "$deployment"), loopback TCP): logs in $out/logs/
 lead_s=${SIGTRACK_DEMO_LEAD_S:-15}
 start_ns=$(python3 -c "import time; print(time.monotonic_ns() + int($lead_s * 1e9))")
 echo "$start_ns" >"$out/start_time_ns"
-start_node association sig-association
+# The processing delay must cover the slowest sensor's latency (issue 8): sig-speaker's events
+# reach association up to ~260 ms after capture on 2 busy cores (its 200 ms decision cycle on a
+# sliding window), past the papers' 200 ms for their LAN; 400 ms leaves a margin for load.
+delay_ms=${SIGTRACK_DEMO_DELAY_MS:-400}
+start_node association sig-association --association.delay_ms "$delay_ms"
 await_log association
 start_node bag sig-bag record --out "$out/run.siglog" \
   --from association attention motor sound face speaker stereo
@@ -222,6 +117,7 @@ start_node viewer sig-viewer --no-window --video "$out/viewer.mp4" --png-dir "$o
 demo_note="demo settings: sig-motor yaw limits [$yaw_min, $yaw_max] deg (the scene's robot);"
 demo_note+=" sig-face --face.detection.yunet.small_face_tiles false;"
 demo_note+=" sig-stereo --source.fps ${SIGTRACK_DEMO_STEREO_FPS:-5};"
+demo_note+=" sig-association --association.delay_ms $delay_ms;"
 demo_note+=" sensors started ${lead_s} s ahead of the scene"
 sim_input=(--input "sim:$scene" --start-time-ns "$start_ns")
 start_node sound sig-sound "${sim_input[@]}"
@@ -248,37 +144,12 @@ fi
 echo "  the scene ($duration_s s) starts at monotonic $start_ns ns"
 
 # Run until every sensor has reached the end of the scene (they exit at the end of their input).
-sensors=(sound face speaker stereo)
-limit_s=$(python3 -c "print(int($duration_s + $lead_s + 60))")
-t0=$SECONDS
-while :; do
-  left=0
-  for n in "${sensors[@]}"; do
-    if kill -0 "${pids[$n]}" 2>/dev/null; then
-      left=1
-    else
-      wait "${pids[$n]}" && rc=0 || rc=$?
-      [ "$rc" -eq 0 ] || {
-        tail -n 5 "$out/logs/$n.log" >&2
-        die "node $n $(how_ended "$rc") before the end of the scene (log: $out/logs/$n.log)"
-      }
-    fi
-  done
-  check_alive bag association motor attention viewer
-  [ "$left" -eq 0 ] && break
-  [ $((SECONDS - t0)) -lt "$limit_s" ] || die "the sensors did not finish within $limit_s s"
-  sleep 0.2
-done
+await_sensors_end "$(python3 -c "print(int($duration_s + $lead_s + 60))")" \
+  sound face speaker stereo -- bag association motor attention viewer
 echo "  the sensors reached the end of the scene"
 # Association publishes a moment once its delay has passed and the recorder flushes every 0.2 s:
 # wait until the scene's end is older than both (the time is the condition here).
-delay_ms=$(sed -n 's/^ *delay_ms: *\([0-9.]*\).*/\1/p' "$SIGTRACK_CONFIG_DIR/association.yaml" | head -n 1)
-python3 - "$start_ns" "$duration_s" "${delay_ms:-200}" <<'PY'
-import sys, time
-start, duration_s, delay_ms = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
-until = start + int((duration_s + delay_ms / 1000 + 0.5) * 1e9)
-time.sleep(max(0, (until - time.monotonic_ns()) / 1e9))
-PY
+sleep_until_after "$start_ns" "$(python3 -c "print($duration_s + $delay_ms / 1000 + 0.5)")"
 check_alive bag association motor attention viewer
 cleanup
 trap - EXIT
@@ -300,7 +171,7 @@ python3 scripts/demo/report.py scene-time "$out/run.jsonl" "$start_ns" "$out/sna
 t_end=$(date +%s.%N)
 python3 scripts/demo/report.py report --log "$out/run.jsonl" --start-ns "$start_ns" \
   --duration-s "$duration_s" --scene "$scene" --deployment "$deployment" \
-  --score "$out/score-streams.txt" --truth "$out/truth-closed-loop.jsonl" --delay-ms "${delay_ms:-200}" \
+  --score "$out/score-streams.txt" --truth "$out/truth-closed-loop.jsonl" --delay-ms "$delay_ms" \
   --note "$demo_note" --out-dir "$out" \
   --wall-s "$(python3 -c "print(round($t_end - $t_begin, 1))")" >"$out/report.md"
 echo

@@ -20,6 +20,7 @@
 #include "sigtrack/sim/live_sources.hpp"
 #include "sigtrack/sim/scene.hpp"
 #include "sigtrack/sources/input_uri.hpp"
+#include "sigtrack/sources/recorder.hpp"
 #include "sigtrack/sources/stereo_source.hpp"
 #include "sigtrack/stereo/stereo_pipeline.hpp"
 #include "sigtrack/wire/messages.hpp"
@@ -34,6 +35,8 @@ struct Options {
   std::string pace;  // empty: fast with --events-out, realtime otherwise
   std::string events_out;
   std::int64_t start_time_ns = -1;
+  // --record-dir: record what the source reads (sources/recorder.hpp)
+  std::string record_dir;
   std::uint64_t max_pairs = 0;  // 0 = all
   // calibrate
   CLI::App* calibrate = nullptr;
@@ -144,6 +147,7 @@ int run_node(node::NodeContext& ctx, const Options& o) {
   }
   clock::Clock& clk = rt != nullptr ? rt->clock() : static_cast<clock::Clock&>(steady);
   auto source = sources::open_stereo_source(uri, so, clk);
+  source = sources::wrap_node_source(std::move(source), uri, so, clk, o.record_dir, ctx.name());
   stereo::StereoPipeline pipeline(cfg, choose_calibration(ctx, cfg.rig, uri, source->size()));
   if (pipeline.rectifier().image_size() != source->size())
     throw stereo::CalibrationError(fmt::format(
@@ -317,6 +321,8 @@ int main(int argc, char** argv) {
                    "realtime or fast (default: fast with --events-out, else realtime)");
     app.add_option("--events-out", o.events_out,
                    "Batch mode: write stereo frames here (.jsonl or .siglog), no network");
+    app.add_option("--record-dir", o.record_dir,
+                   "Record what the node reads here (two videos + frame-time sidecars)");
     app.add_option("--start-time-ns", o.start_time_ns,
                    "Capture time of the first pair (sim: scene time 0), in the node's clock");
     app.add_option("--max-pairs", o.max_pairs, "Stop after this many pairs (0: all)");

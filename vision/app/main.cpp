@@ -28,6 +28,7 @@
 #include "sigtrack/sim/live_sources.hpp"
 #include "sigtrack/sim/scene.hpp"
 #include "sigtrack/sources/input_uri.hpp"
+#include "sigtrack/sources/recorder.hpp"
 #include "sigtrack/sources/video_source.hpp"
 #include "sigtrack/vision/face_pipeline.hpp"
 #include "sigtrack/wire/messages.hpp"
@@ -53,6 +54,8 @@ struct Options {
   std::string db;
   std::string unknown_dir;
   std::int64_t start_time_ns = -1;
+  // --record-dir: record what the source reads (sources/recorder.hpp)
+  std::string record_dir;
   // enroll / remove
   std::string name;
   std::vector<std::string> paths;
@@ -320,7 +323,8 @@ int run_tracker(node::NodeContext& ctx, const Options& o, const vision::VisionCo
   const auto open_source = [&]() -> std::unique_ptr<sources::VideoSource> {
     for (;;) {
       try {
-        auto s = sources::open_video_source(uri, so, clk);
+        auto s = sources::wrap_node_source(sources::open_video_source(uri, so, clk), uri, so, clk,
+                                           o.record_dir, ctx.name());
         ctx.log().info("input {}; detector {}", s->describe(), pipeline.detector().describe());
         backoff = kReopenFirst;
         return s;
@@ -447,6 +451,8 @@ int main(int argc, char** argv) {
     app.add_option("--unknown-dir", o.unknown_dir,
                    "Save crops of unknown faces here (at most one a second), for "
                    "`sig-face enroll --crops`");
+    app.add_option("--record-dir", o.record_dir,
+                   "Record what the node reads into this folder (video + frame-time sidecar)");
     app.add_option("--start-time-ns", o.start_time_ns,
                    "Capture time of the first frame (sim: scene time 0), in the node's clock");
     enroll = app.add_subcommand("enroll", "Enrol a person from images of their face");

@@ -18,6 +18,7 @@ sigtrack_add_area(sources
     stereo_source.cpp
     pair_source.cpp
     side_by_side_source.cpp
+    recorder.cpp
   DEPS sigtrack::clock sigtrack::config ${OpenCV_LIBS}
   PRIVATE_DEPS PkgConfig::SNDFILE PkgConfig::ALSA spdlog::spdlog yaml-cpp)
 target_include_directories(sigtrack_sources PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

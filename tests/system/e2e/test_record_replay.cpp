@@ -1,0 +1,207 @@
+// Issue 11, "Regression replay of recordings": record a live closed-loop run of a bundled scene
+// (scripts/record.sh: all eight nodes on the live simulator, the sensors recording what they
+// read), replay that recording (scripts/replay.sh: the nodes on the files at recorded pace,
+// sig-motor's replay backend on the recorded motor states), and compare the two runs.
+//
+// Needs every node built and the demo's data (SIG_DATA_DIR/data/orl_faces, the Asterisk voices);
+// skipped when they are missing. Runs on its own ports (a copy of config/deployment.yaml) so it
+// does not collide with a demo. The databases and the scene's truth are cached under
+// $SIGTRACK_SCENE_CACHE/record-replay/ between runs.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "child_process.hpp"
+#include "temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sigtrack::testing::ChildProcess;
+using sigtrack::testing::read_file;
+
+// The executables: $SIGTRACK_SYSTEM_BIN (a folder holding all eight nodes and the tools, e.g. a
+// complete build's bin/) or this build's bin/.
+fs::path system_bin() {
+  const char* d = std::getenv("SIGTRACK_SYSTEM_BIN");
+  return d != nullptr ? fs::path(d) : sigtrack::testing::bin_dir();
+}
+
+fs::path source_dir() {
+  const char* d = std::getenv("SIGTRACK_SOURCE_DIR");
+  return d != nullptr ? fs::path(d) : fs::path(".");
+}
+
+// config/deployment.yaml with every port replaced by a free one and the key file made absolute.
+fs::path private_deployment(const fs::path& dir) {
+  const auto config = source_dir() / "config";
+  std::string text = read_file(config / "deployment.yaml");
+  std::string out;
+  const std::regex port(R"(port:\s*\d+)");
+  auto it = std::sregex_iterator(text.begin(), text.end(), port);
+  std::size_t last = 0;
+  for (; it != std::sregex_iterator(); ++it) {
+    out += text.substr(last, static_cast<std::size_t>(it->position()) - last);
+    out += "port: " + std::to_string(sigtrack::testing::free_port());
+    last = static_cast<std::size_t>(it->position() + it->length());
+  }
+  out += text.substr(last);
+  out = std::regex_replace(out, std::regex(R"(key_file:\s*(\S+))"),
+                           "key_file: " + (config / "$1").string());
+  const auto path = dir / "deployment.yaml";
+  std::ofstream(path) << out;
+  return path;
+}
+
+int run_script(const std::string& script, std::vector<std::string> args, const fs::path& dir,
+               const std::string& tag, std::chrono::seconds timeout) {
+  args.insert(args.begin(), (source_dir() / "scripts" / script).string());
+  ChildProcess p("/bin/bash", args, dir, tag);
+  const auto rc = p.wait(timeout);
+  if (!rc) {
+    p.signal(SIGTERM);  // the scripts stop their nodes on TERM
+    p.wait(std::chrono::seconds(20));
+  }
+  if (!rc || *rc != 0) {
+    ADD_FAILURE() << script << " " << (rc ? "exited with " + std::to_string(*rc) : "timed out")
+                  << "\n--- stdout\n"
+                  << p.out() << "\n--- stderr\n"
+                  << p.err();
+  }
+  return rc.value_or(-1);
+}
+
+double get(const nlohmann::json& j, const std::string& pointer) {
+  const auto& v = j.at(nlohmann::json::json_pointer(pointer));
+  return v.get<double>();
+}
+
+TEST(RecordReplay, ReplayOfARecordedClosedLoopRunSeesWhatTheLiveRunSaw) {
+  const char* data = std::getenv("SIG_DATA_DIR");
+  const fs::path shared = data != nullptr ? fs::path(data) : source_dir().parent_path() / "shared";
+  if (!fs::exists(shared / "data" / "orl_faces") ||
+      !fs::exists("/usr/share/asterisk/sounds/en_US_f_Allison"))
+    GTEST_SKIP() << "needs SIG_DATA_DIR/data/orl_faces and the Asterisk voices (DATA.md)";
+  for (const char* exe :
+       {"sig-sound", "sig-face", "sig-speaker", "sig-stereo", "sig-association", "sig-attention",
+        "sig-motor", "sig-viewer", "sig-bag", "sig-scene", "sig-score"}) {
+    if (!fs::exists(system_bin() / exe)) GTEST_SKIP() << system_bin() / exe << " is not built";
+  }
+  sigtrack::testing::TempDir tmp("record-replay");
+  const auto deployment = private_deployment(tmp.path());
+  setenv("SIGTRACK_BIN", system_bin().c_str(), 1);
+  setenv("SIG_DATA_DIR", shared.c_str(), 1);
+  if (const char* cache = std::getenv("SIGTRACK_SCENE_CACHE"))
+    setenv("SIGTRACK_CACHE_DIR", (fs::path(cache) / "record-replay").c_str(), 1);
+  const auto rec = tmp.path() / "rec";
+  const auto scene = source_dir() / "config" / "scenes" / "paper2-two-speakers.yaml";
+  constexpr double kSceneS = 20.0;  // the scene's duration_s
+
+  ASSERT_EQ(run_script("record.sh",
+                       {"--scene", scene.string(), "--out", rec.string(), "--deployment",
+                        deployment.string()},
+                       tmp.path(), "record", std::chrono::seconds(180)),
+            0);
+
+  // What was recorded: the ears at 48 kHz for the whole scene; the camera at the scene's 30 fps
+  // and the stereo pairs at the 5 pairs/s record.sh asks of the simulator, each frame timed.
+  SF_INFO info{};
+  SNDFILE* wav = sf_open((rec / "media" / "sound.wav").c_str(), SFM_READ, &info);
+  ASSERT_NE(wav, nullptr);
+  sf_close(wav);
+  EXPECT_EQ(info.channels, 2);
+  EXPECT_EQ(info.samplerate, 48000);
+  // The simulator ends at the scene's end; one hop (10 ms) of rounding either way.
+  EXPECT_NEAR(static_cast<double>(info.frames) / info.samplerate, kSceneS, 0.02);
+  const auto count_frames = [](const fs::path& sidecar) {
+    std::ifstream in(sidecar);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) n += line.rfind("  - ", 0) == 0;
+    return n;
+  };
+  // The live face node may skip a frame it was too slow for: 2 % of 600.
+  EXPECT_NEAR(count_frames(rec / "media" / "face.mkv.time.yaml"), kSceneS * 30, 12);
+  EXPECT_NEAR(count_frames(rec / "media" / "stereo-left.mkv.time.yaml"), kSceneS * 5, 2);
+  EXPECT_TRUE(fs::exists(rec / "media" / "stereo-right.mkv"));
+  EXPECT_TRUE(fs::exists(rec / "manifest.yaml"));
+
+  ASSERT_EQ(run_script("replay.sh", {rec.string(), "--deployment", deployment.string()}, tmp.path(),
+                       "replay", std::chrono::seconds(180)),
+            0);
+  const auto cmp = nlohmann::json::parse(read_file(rec / "replay" / "comparison.json"));
+  std::cout << read_file(rec / "replay" / "comparison.md") << "\n";
+
+  // Camera nodes: the same frames (lossless FFV1) with the same capture times, and detection and
+  // stereo matching are deterministic on a frame: a frame both runs processed gives the same
+  // result (the same number of faces/objects; azimuth to 0.1 deg, float noise in OpenCV's threaded
+  // DNN/stereo code, a tenth of a pixel at 640 px / 60 deg). Which frames get processed is not
+  // fixed: sig-face takes the newest frame when it falls behind (about 130 of the 600 at 3 frames/s
+  // on 2 loaded cores), and so does sig-stereo when a pair takes longer than 200 ms (80-100 % of
+  // pairs common over our runs): half of either need be common.
+  for (const auto& [s, common] : {std::pair{"face", 0.5}, std::pair{"stereo", 0.5}}) {
+    SCOPED_TRACE(s);
+    const std::string p = std::string("/sensors/") + s;
+    EXPECT_GE(get(cmp, p + "/matched_fraction"), common);
+    EXPECT_GE(get(cmp, p + "/same_count_fraction"), 0.98);
+    if (cmp.at(nlohmann::json::json_pointer(p + "/azimuth_diff_deg/n")).get<int>() > 0) {
+      EXPECT_LE(get(cmp, p + "/azimuth_diff_deg/max_abs"), 0.1);
+    }
+  }
+  // Sound: the same samples, but sig-sound's motor-noise gate reads the drive's PWM duty live and
+  // the velocity on replay (MOTOR_REPLAY: nothing is driven), and applies motor states in the
+  // order they arrive: events while the body turns (about 1-3 s, 10-12 s of the scene, a fifth
+  // of its events) may differ, and on loaded cores the live and replayed runs also differ in
+  // which blocks see which motor state (61-96 % matched over our runs). Half matched; the best
+  // direction candidate (on the localizer's 5-deg grid) the same for most: median 0 (< 1 deg).
+  EXPECT_GE(get(cmp, "/sensors/sound/matched_fraction"), 0.5);
+  EXPECT_LE(get(cmp, "/sensors/sound/azimuth_diff_deg/median_abs"), 1.0);
+  // Speaker: live, sig-speaker rendered its own copy of the audio (the simulator following the
+  // body yaw as it heard it), on replay it reads sig-sound's: the same scene, the same voices,
+  // not the same samples around the turns. 80 % of decisions matched, 80 % same top name.
+  EXPECT_GE(get(cmp, "/sensors/speaker/matched_fraction"), 0.8);
+  EXPECT_GE(get(cmp, "/sensors/speaker/same_top_name_fraction"), 0.8);
+
+  // Motor: the replay is timed by the time code of the replayed states (to 2 ms, manifest.py), so
+  // the replayed body yaw is the recorded one: a 2 ms misalignment at the body's 150 deg/s peak
+  // is 0.3 deg during a turn, 0 at rest, so the mean is far under 0.5 deg; the best shift 0 ± 5 ms
+  // (the comparison's step).
+  EXPECT_LE(std::abs(get(cmp, "/motor/best_shift_ms")), 5.0);
+  EXPECT_LE(get(cmp, "/motor/yaw_diff_deg/mean_abs"), 0.5);
+
+  // Association sees the same sensor events at the same scene times; what differs is which of
+  // them arrive after its delay (too_late_events): on 2 cores shared with other work sig-face falls
+  // behind real time in either run (by ~8 s live and ~30 s on replay at load 7, decoding FFV1 as
+  // well), and its late events are dropped. A loose 40 % of the recorded run's active streams in
+  // the replay within 10 deg; on an idle machine it is far higher.
+  EXPECT_GE(get(cmp, "/association/matched_fraction"), 0.4);
+
+  // Scores against the truth. They are comparable only when association scored the same events
+  // in both runs: when either run lost more than 5 % of its events to association's delay (a
+  // node behind real time: the machine was overloaded), which person's stream forms when differs
+  // by seconds and the scores by up to 0.6 (seen at load 7 on 2 cores); the figures are then
+  // printed, not compared. Otherwise MOTA and IDF1 within 0.1 (a stream formed or lost ~1 s
+  // earlier or later: ~200 of the scene's 2200 truth frames).
+  ASSERT_TRUE(cmp.contains("scores"));
+  const auto& sc = cmp.at("scores");
+  const double late = std::max(get(cmp, "/association/late_recorded/late_fraction"),
+                               get(cmp, "/association/late_replayed/late_fraction"));
+  if (late > 0.05) {
+    std::cout << "note: " << late * 100
+              << " % of events came too late for association in one run (overloaded machine): "
+                 "the scores are not compared\n";
+  } else {
+    EXPECT_NEAR(sc["replayed"]["MOTA"].get<double>(), sc["recorded"]["MOTA"].get<double>(), 0.1);
+    EXPECT_NEAR(sc["replayed"]["IDF1"].get<double>(), sc["recorded"]["IDF1"].get<double>(), 0.1);
+  }
+  EXPECT_TRUE(std::isfinite(sc["replayed"]["MOTA"].get<double>()));
+}
+
+}  // namespace
