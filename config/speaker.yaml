@@ -89,9 +89,22 @@ speaker:
   enrolment:
     relevance_factor: 16       # Reynolds 2000, Eq. (14): r = 16
     min_speech_s: 30           # ours: less voiced speech than this is refused
-    # Multi-condition training (ours, off): also train on each recording with white noise at these
-    # SNRs (dB, e.g. [20, 10]); helps noisy rooms, costs clean accuracy (speaker/README.md).
-    noise_snr_db: []
+    # Multi-condition training (ours): the background model and every speaker also learn from
+    # `copies` copies of their material in simulated rooms: convolved with a synthetic room
+    # impulse response (unit direct sound + Gaussian tail decaying 60 dB over the RT60) and with
+    # white noise added. A condition is drawn uniformly from these ranges for every condition_s
+    # of audio (and normalised as one stream), so models see many rooms, not one. The ranges are
+    # ordinary rooms (RT60 0.2-0.8 s), talkers from near to beyond the critical distance
+    # (direct-to-reverberant -6..+6 dB) and noisy to quiet places (5-20 dB SNR).
+    # Measured (speaker/README.md): 1 copy takes the simulated room from 86.8 % to 93.9 % at 2 s
+    # and costs ~1 % at 1 s on clean speech; 2 copies gain nothing more and cost more clean.
+    augmentation:
+      copies: 1                # 0 turns it off
+      share: 1.0               # of the recordings each copy covers (evenly)
+      condition_s: 30
+      rt60_s: [0.2, 0.8]
+      direct_to_reverberant_db: [-6, 6]
+      snr_db: [5, 20]
 
   # Decisions (speaker/pipeline/include/sigtrack/speaker/identifier.hpp).
   identification:

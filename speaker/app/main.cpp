@@ -28,6 +28,7 @@
 #include "sigtrack/sources/audio_source.hpp"
 #include "sigtrack/sources/capture_config.hpp"
 #include "sigtrack/sources/input_uri.hpp"
+#include "sigtrack/sources/recorder.hpp"
 #include "sigtrack/speaker/enrolment.hpp"
 #include "sigtrack/speaker/identifier.hpp"
 #include "sigtrack/speaker/speaker_config.hpp"
@@ -47,6 +48,8 @@ struct Options {
   std::string events_out;
   std::string db;
   std::int64_t start_time_ns = -1;
+  // --record-dir: record what the source reads (sources/recorder.hpp)
+  std::string record_dir;
   // Subcommands.
   CLI::App* enroll = nullptr;
   CLI::App* train_ubm = nullptr;
@@ -117,34 +120,25 @@ struct Material {
 
 Material read_material(const std::vector<std::string>& args, double max_seconds,
                        const speaker::SpeakerConfig& cfg, spdlog::logger& log) {
-  speaker::SpeechFeatureExtractor extractor(cfg.features);
   std::uint64_t seed = 0;
   Material m;
   for (const auto& arg : args) {
     double arg_s = 0.0;
     std::size_t used = 0;
-    // One list per condition (clean, each noise); each is normalised as one talker's material.
-    std::vector<std::vector<speaker::FeatureMatrix>> conditions(1 +
-                                                                cfg.enrolment.noise_snr_db.size());
+    // Clean and (enrolment.augmentation) in simulated rooms, each normalised as one stream.
+    speaker::TrainingMaterial material(cfg.features, cfg.enrolment.augmentation, ++seed);
     for (const auto& f : audio_files(arg)) {
       if (max_seconds > 0.0 && arg_s >= max_seconds) break;
       const auto rec = read_mono(f);
       const double dur = static_cast<double>(rec.samples.size()) / rec.sample_rate_hz;
       arg_s += dur;
-      double voiced = 0.0;
-      // Clean, and with noise at enrolment.noise_snr_db (multi-condition training).
-      auto copies = extractor.training(rec.samples, rec.sample_rate_hz, cfg.enrolment.noise_snr_db,
-                                       ++seed, &voiced);
-      for (std::size_t c = 0; c < copies.size(); ++c) conditions[c].push_back(std::move(copies[c]));
-      m.voiced_s += voiced;
+      material.add(rec.samples, rec.sample_rate_hz);
       m.audio_s += dur;
       ++used;
       ++m.files;
     }
-    for (auto& c : conditions) {
-      speaker::normalise_recordings(c, cfg.features);
-      for (auto& r : c) m.recordings.push_back(std::move(r));
-    }
+    m.voiced_s += material.voiced_s();
+    for (auto& r : material.take()) m.recordings.push_back(std::move(r));
     m.sources.push_back(arg);
     log.info("{}: {} files, {:.1f} s of audio", arg, used, arg_s);
   }
@@ -328,6 +322,7 @@ int run(node::NodeContext& ctx, const Options& o) {
   }
   clock::Clock& clk = rt != nullptr ? rt->clock() : static_cast<clock::Clock&>(steady);
   auto source = sources::open_audio_source(uri, so, clk);
+  source = sources::wrap_node_source(std::move(source), uri, so, clk, o.record_dir, ctx.name());
   const auto format = source->format();
   speaker::SpeakerPipeline pipeline(cfg, db, format);
   ctx.log().info("input {}; {}", source->describe(), pipeline.describe());
@@ -414,6 +409,8 @@ int main(int argc, char** argv) {
                    "realtime or fast (default: fast with --events-out, else realtime)");
     app.add_option("--events-out", o.events_out,
                    "Batch mode: write speaker events here (.jsonl or .siglog), no network");
+    app.add_option("--record-dir", o.record_dir,
+                   "Record what the node reads here (all channels as WAV + time sidecar)");
     app.add_option("--start-time-ns", o.start_time_ns,
                    "Capture time of the first frame (sim: scene time 0), in the node's clock");
     o.train_ubm = app.add_subcommand(

@@ -11,15 +11,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "fftw_planner.hpp"
+
 namespace sigtrack::speaker {
 
-namespace {
-
-// FFTW's planner is not thread-safe; execution is.
 std::mutex& fftw_planner_mutex() {
   static std::mutex m;
   return m;
 }
+
+namespace {
 
 int next_pow2(int n) {
   int p = 1;

@@ -10,6 +10,25 @@ std::string feature_signature(const SpeechFeatureConfig& f) {
               : std::string());
 }
 
+namespace {
+
+// A `[min, max]` pair within [lo, hi].
+void read_range(const config::Section& s, const std::string& key, double& min, double& max,
+                double lo, double hi) {
+  if (!s.has(key)) return;
+  const auto v = s.get<std::vector<double>>(key, {});
+  if (v.size() != 2) throw s.error(key, "expected [min, max]");
+  for (std::size_t i = 0; i < 2; ++i)
+    if (!(v[i] >= lo && v[i] <= hi))
+      throw s.error_at_element(
+          key, i, "expected a value in " + std::to_string(lo) + " .. " + std::to_string(hi));
+  if (v[0] > v[1]) throw s.error(key, "expected min <= max");
+  min = v[0];
+  max = v[1];
+}
+
+}  // namespace
+
 SpeakerConfig load_speaker_config(const config::Section& s, double cycle_ms) {
   SpeakerConfig c;
   c.sample_rate_hz = s.get_in_range<int>("sample_rate_hz", c.sample_rate_hz, 8000, 192000);
@@ -46,10 +65,16 @@ SpeakerConfig load_speaker_config(const config::Section& s, double cycle_ms) {
         e->get_in_range<double>("relevance_factor", c.enrolment.map.relevance_factor, 0.0, 1e6);
     c.enrolment.min_speech_s =
         e->get_in_range<double>("min_speech_s", c.enrolment.min_speech_s, 0.1, 36'000.0);
-    c.enrolment.noise_snr_db = e->get<std::vector<double>>("noise_snr_db", {});
-    for (std::size_t i = 0; i < c.enrolment.noise_snr_db.size(); ++i)
-      if (!(c.enrolment.noise_snr_db[i] > -20.0 && c.enrolment.noise_snr_db[i] < 100.0))
-        throw e->error_at_element("noise_snr_db", i, "expected an SNR in dB, -20 .. 100");
+    if (const auto a = e->optional_section("augmentation")) {
+      auto& g = c.enrolment.augmentation;
+      g.copies = a->get_in_range<int>("copies", g.copies, 0, 100);
+      g.share = a->get_in_range<double>("share", g.share, 0.0, 1.0);
+      g.condition_s = a->get_in_range<double>("condition_s", g.condition_s, 1.0, 36'000.0);
+      read_range(*a, "rt60_s", g.rt60_min_s, g.rt60_max_s, 0.0, 10.0);
+      read_range(*a, "direct_to_reverberant_db", g.direct_to_reverberant_min_db,
+                 g.direct_to_reverberant_max_db, -60.0, 60.0);
+      read_range(*a, "snr_db", g.snr_min_db, g.snr_max_db, -20.0, 100.0);
+    }
   }
   auto& id = c.identification;
   if (cycle_ms > 0.0) id.cycle_ms = cycle_ms;

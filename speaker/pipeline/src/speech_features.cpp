@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "sigtrack/speaker/convolution.hpp"
 #include "sigtrack/speaker/resampler.hpp"
 #include "sigtrack/speaker/vad.hpp"
 
@@ -84,19 +85,89 @@ VoicedFeatures SpeechFeatureExtractor::voiced(std::span<const float> mono, int s
 
 namespace sigtrack::speaker {
 
-std::vector<FeatureMatrix> SpeechFeatureExtractor::training(std::span<const float> mono,
-                                                            int sample_rate_hz,
-                                                            const std::vector<double>& noise_snr_db,
-                                                            std::uint64_t seed, double* voiced_s) {
-  std::vector<FeatureMatrix> out;
-  auto clean = voiced(mono, sample_rate_hz);
-  if (voiced_s != nullptr) *voiced_s = clean.voiced_s;
-  out.push_back(std::move(clean.frames));
-  for (std::size_t i = 0; i < noise_snr_db.size(); ++i)
-    out.push_back(
-        voiced(add_noise_at_snr(mono, sample_rate_hz, noise_snr_db[i], seed * 1000003ULL + i),
-               sample_rate_hz)
-            .frames);
+std::vector<float> synthetic_room_response(int sample_rate_hz, double rt60_s,
+                                           double direct_to_reverberant_db, std::uint64_t seed) {
+  if (rt60_s <= 0.0) return {1.0F};
+  const auto n = static_cast<std::size_t>(std::max(2.0, std::ceil(rt60_s * sample_rate_hz)));
+  std::vector<float> h(n);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  // Amplitude e^(-t/tau) with 20 log10 e^(-rt60/tau) = -60 dB.
+  const double per_sample = -3.0 * std::log(10.0) / (rt60_s * sample_rate_hz);
+  double tail = 0.0;
+  std::vector<double> t(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    t[i] = g(rng) * std::exp(per_sample * static_cast<double>(i));
+    tail += t[i] * t[i];
+  }
+  const double scale = std::sqrt(std::pow(10.0, -direct_to_reverberant_db / 10.0) / tail);
+  h[0] = 1.0F;
+  for (std::size_t i = 1; i < n; ++i) h[i] = static_cast<float>(scale * t[i]);
+  return h;
+}
+
+TrainingMaterial::TrainingMaterial(const SpeechFeatureConfig& features,
+                                   const AugmentationConfig& augmentation, std::uint64_t seed)
+    : extractor_(features), augmentation_(augmentation) {
+  copies_.resize(static_cast<std::size_t>(std::max(0, augmentation.copies)));
+  for (std::size_t k = 0; k < copies_.size(); ++k) {
+    copies_[k].seed = seed * 1000003ULL + k;
+    copies_[k].room_seed = 0x5eed0000ULL + k;
+  }
+}
+
+void TrainingMaterial::draw(Copy& c, int sample_rate_hz) {
+  // The rooms depend on the copy and the condition's place only, not on the talker: every talker
+  // meets the same rooms in the same order, so no room becomes part of a talker's model.
+  std::mt19937_64 rng(c.room_seed * 7919ULL + static_cast<std::uint64_t>(c.conditions++));
+  const auto& a = augmentation_;
+  c.rt60_s = std::uniform_real_distribution<double>(a.rt60_min_s, a.rt60_max_s)(rng);
+  c.drr_db = std::uniform_real_distribution<double>(a.direct_to_reverberant_min_db,
+                                                    a.direct_to_reverberant_max_db)(rng);
+  c.snr_db = std::uniform_real_distribution<double>(a.snr_min_db, a.snr_max_db)(rng);
+  c.rate = sample_rate_hz;
+  c.rir = synthetic_room_response(sample_rate_hz, c.rt60_s, c.drr_db, rng());
+  c.audio_s = 0.0;
+}
+
+void TrainingMaterial::close(Copy& c) {
+  if (c.current.empty()) return;
+  normalise_recordings(c.current, extractor_.config());
+  for (auto& r : c.current) c.done.push_back(std::move(r));
+  c.current.clear();
+}
+
+void TrainingMaterial::add(std::span<const float> mono, int sample_rate_hz) {
+  auto clean = extractor_.voiced(mono, sample_rate_hz);
+  voiced_s_ += clean.voiced_s;
+  clean_.push_back(std::move(clean.frames));
+  ++recordings_;
+  // Recording n (from 1) is augmented when floor(n * share) steps up: `share` of them, evenly.
+  const double n = static_cast<double>(recordings_);
+  if (std::floor(n * augmentation_.share) == std::floor((n - 1.0) * augmentation_.share)) return;
+  for (auto& c : copies_) {
+    if (c.rir.empty() || c.rate != sample_rate_hz || c.audio_s >= augmentation_.condition_s) {
+      close(c);
+      draw(c, sample_rate_hz);
+    }
+    const auto wet = convolve(mono, c.rir);
+    const auto noisy =
+        add_noise_at_snr(wet, sample_rate_hz, c.snr_db, c.seed * 1000003ULL + recordings_);
+    c.current.push_back(extractor_.voiced(noisy, sample_rate_hz).frames);
+    c.audio_s += static_cast<double>(mono.size()) / sample_rate_hz;
+  }
+}
+
+std::vector<FeatureMatrix> TrainingMaterial::take() {
+  std::vector<FeatureMatrix> out = std::move(clean_);
+  clean_.clear();
+  normalise_recordings(out, extractor_.config());
+  for (auto& c : copies_) {
+    close(c);
+    for (auto& r : c.done) out.push_back(std::move(r));
+    c.done.clear();
+    c.rir.clear();
+  }
   return out;
 }
 

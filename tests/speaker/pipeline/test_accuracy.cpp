@@ -118,9 +118,11 @@ TEST(SpeakerAccuracy, SpanishAllisonIsAllison) {
                 100.0 * allison / std::max(1, n), conf.c_str());
     ASSERT_GT(n, 500);
     // Another language moves the features (other phonemes), so less than the English accuracy:
-    // measured 88.1 % at 1 s and 95.3 % at 2 s (June, the other North American woman, takes
+    // measured 83.8 % at 1 s and 94.1 % at 2 s (June, the other North American woman, takes
     // most of the rest); the bounds are a few points under (deterministic models and data).
-    EXPECT_GE(static_cast<double>(allison) / n, frames == 100 ? 0.85 : 0.93) << frames;
+    // Training in simulated rooms too (enrolment.augmentation, for the issue's 90 % in a room)
+    // cost ~4 points at 1 s here (88.1 % without it).
+    EXPECT_GE(static_cast<double>(allison) / n, frames == 100 ? 0.81 : 0.92) << frames;
   }
 }
 
@@ -157,9 +159,10 @@ TEST(SpeakerAccuracy, OpenSetEqualErrorRate) {
         "of unknown ones accepted\n",
         frames * 10, targets.size(), impostors.size(), 100.0 * eer, th, t0, 100.0 * frr,
         100.0 * far);
-    // The issue asks for the figure, not a bound: measured 15.8 % (1 s) and 9.4 % (2 s); the
-    // bounds are a few points above and fail if rejection stops working (chance is 50 %).
-    EXPECT_LT(eer, frames == 100 ? 0.18 : 0.12) << frames;
+    // The issue asks for the figure, not a bound: measured 18.0 % (1 s) and 11.3 % (2 s) (15.8 %
+    // and 9.4 % before training in simulated rooms too); the bounds are a few points above and
+    // fail if rejection stops working (chance is 50 %).
+    EXPECT_LT(eer, frames == 100 ? 0.21 : 0.14) << frames;
   }
 }
 

@@ -139,30 +139,23 @@ Score identify_rendered(double window_ms) {
   return all;
 }
 
-// Issue 6: >= 90 % on 2 s windows of the rendered speech. Not met: measured 86.8 % (919
-// decisions; Allison 95 %, June 67 %, Carlo 88 %, IvrvoiceRU 92 %, Menardi 93 %) with the shipped
-// config (64 Gaussians, CMVN over 30 s of speech, energy VAD). Clean-trained models meet
-// reverberation and noise together here; the alternatives measured (speaker/README.md: no
-// normalisation, multi-condition training, noise subtraction, 128 Gaussians) stayed at 62-87 %.
-TEST(SpeakerSimulated, DISABLED_TwoSecondWindowsInARoomAtTenDecibelsIssueTarget) {
-  const auto s = identify_rendered(2000.0);
-  ASSERT_GT(s.events, 300);
-  EXPECT_GE(s.accuracy(), 0.90);
-}
-
-// What it meets (measured 86.8 %); the renders and models are deterministic, so the bound is the
-// figure less a few points for changes elsewhere (the simulator, resampling) that move it.
+// Issue 6: >= 90 % on 2 s windows of the rendered speech (the issue's bound). Measured 93.9 %
+// (919 decisions) with the shipped config: models trained on the clean material and one copy of
+// it in simulated rooms (enrolment.augmentation: synthetic exponential-decay impulse responses
+// and white noise, conditions drawn at random, never this render's room); 86.8 % without.
 TEST(SpeakerSimulated, TwoSecondWindowsInARoomAtTenDecibels) {
   const auto s = identify_rendered(2000.0);
   ASSERT_GT(s.events, 300);  // ~5 decisions a second over a few minutes of speech
-  EXPECT_GE(s.accuracy(), 0.83);
+  EXPECT_GE(s.accuracy(), 0.90);
 }
 
-// Not a target of the issue; reported to see 1 s in the room (measured 73.3 %).
+// Not a target of the issue; reported to see 1 s in the room (measured 85.6 %, 73.3 % without
+// the simulated rooms in training). The bound is the figure less a few points for changes
+// elsewhere (the simulator, resampling) that move it.
 TEST(SpeakerSimulated, OneSecondWindowsInARoomAtTenDecibels) {
   const auto s = identify_rendered(1000.0);
   ASSERT_GT(s.events, 300);
-  EXPECT_GE(s.accuracy(), 0.70);
+  EXPECT_GE(s.accuracy(), 0.80);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 // The features of a recording (speaker/pipeline speech_features): voiced frames only, noise added
-// at a requested SNR for multi-condition training, and normalisation per recording or per talker.
+// at a requested SNR and synthetic rooms for multi-condition training, and normalisation per
+// recording or per talker.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "../support/trained_models.hpp"
+#include "sigtrack/speaker/convolution.hpp"
 
 namespace sigtrack::speaker {
 namespace {
@@ -64,6 +66,59 @@ TEST(SpeechFeatures, RecordingsOfATalkerAreNormalisedTogetherOrEachByItself) {
   normalise_recordings(together, c);
   EXPECT_NEAR(together[0](0, 0), (1.0 - 4.0) / std::sqrt(5.0), 1e-6);
   EXPECT_NEAR(together[1](1, 0), (7.0 - 4.0) / std::sqrt(5.0), 1e-6);
+}
+
+TEST(SpeechFeatures, ConvolutionIsLinearConvolution) {
+  const std::vector<float> x = {1.0F, 2.0F, 3.0F}, h = {1.0F, -1.0F};
+  const auto y = convolve(x, h);
+  const std::vector<float> want = {1.0F, 1.0F, 1.0F, -3.0F};  // by hand
+  ASSERT_EQ(y.size(), want.size());
+  for (std::size_t i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i], want[i], 1e-5);  // float FFT
+  EXPECT_TRUE(convolve({}, h).empty());
+}
+
+// Energy of h[from, to) in dB.
+double energy_db(const std::vector<float>& h, std::size_t from, std::size_t to) {
+  double e = 0.0;
+  for (std::size_t i = from; i < to; ++i) e += static_cast<double>(h[i]) * h[i];
+  return 10.0 * std::log10(e);
+}
+
+TEST(SpeechFeatures, SyntheticRoomResponseDecaysAtItsRt60) {
+  constexpr int kRate = 8000;
+  const auto h = synthetic_room_response(kRate, 1.0, 3.0, 11);
+  ASSERT_EQ(h.size(), 8000U);  // rt60 long
+  EXPECT_EQ(h[0], 1.0F);       // the direct sound
+  // The tail holds 3 dB less energy than the direct sound (unit energy).
+  EXPECT_NEAR(energy_db(h, 1, h.size()), -3.0, 1e-3);
+  // 60 dB per rt60: 0.4 s apart, 800-sample stretches differ by 24 dB (Gaussian samples: an
+  // 800-sample energy is within ~0.5 dB of its expectation; 1.5 dB leaves room).
+  EXPECT_NEAR(energy_db(h, 800, 1600) - energy_db(h, 4000, 4800), 24.0, 1.5);
+  EXPECT_EQ(synthetic_room_response(kRate, 1.0, 3.0, 11), h);  // seeded
+  EXPECT_EQ(synthetic_room_response(kRate, 0.0, 3.0, 11), std::vector<float>{1.0F});
+}
+
+TEST(SpeechFeatures, TrainingMaterialAddsOneSimulatedRoomPerCopy) {
+  const auto cfg = testing::shipped_config();
+  const auto files = testing::voice_files(testing::five_voices()[1]);
+  ASSERT_GE(files.train.size(), 4U);
+  AugmentationConfig a;
+  a.copies = 2;
+  TrainingMaterial m(cfg.features, a, 5);
+  SpeechFeatureExtractor ex(cfg.features);
+  std::vector<FeatureMatrix> clean;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto x = testing::load(files.train[i]);
+    m.add(x, 8000);
+    clean.push_back(ex.voiced(x, 8000).frames);
+  }
+  normalise_recordings(clean, cfg.features);
+  const auto out = m.take();
+  ASSERT_EQ(out.size(), 12U);  // 4 clean, then 4 per copy
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(out[i].isApprox(clean[i]));
+  // A room with noise changes the frames (the VAD keeps fewer or others: compare the means).
+  EXPECT_GT((out[4].colwise().mean() - out[0].colwise().mean()).norm(), 0.1);
+  EXPECT_FALSE(out[4].rows() == out[8].rows() && out[4].isApprox(out[8]));  // two rooms
 }
 
 }  // namespace

@@ -54,7 +54,8 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 struct VoiceFeatures {
-  std::vector<FeatureMatrix> train;  // one per training recording, normalised over it
+  // One per training recording and condition (clean, then each simulated room), normalised.
+  std::vector<FeatureMatrix> train;
   double train_voiced_s = 0.0;
   std::vector<FeatureMatrix> test;  // one per held-out recording, voiced frames, not normalised
   double test_voiced_s = 0.0;
@@ -117,20 +118,11 @@ class TrainedModels {
     const auto t0 = std::chrono::steady_clock::now();
     const auto files = voice_files(five_voices()[v]);
     VoiceFeatures f;
-    std::uint64_t seed = 1 + 1000 * v;
-    // One list per condition (clean, each noise): each is normalised as one talker's material.
-    std::vector<std::vector<FeatureMatrix>> conditions(1 + config_.enrolment.noise_snr_db.size());
-    for (const auto& p : files.train) {
-      double voiced = 0.0;
-      auto copies =
-          extractor_.training(load(p), 8000, config_.enrolment.noise_snr_db, ++seed, &voiced);
-      for (std::size_t c = 0; c < copies.size(); ++c) conditions[c].push_back(std::move(copies[c]));
-      f.train_voiced_s += voiced;
-    }
-    for (auto& c : conditions) {
-      normalise_recordings(c, config_.features);
-      for (auto& r : c) f.train.push_back(std::move(r));
-    }
+    // Clean and (enrolment.augmentation) in simulated rooms, each normalised as a stream.
+    TrainingMaterial material(config_.features, config_.enrolment.augmentation, 1 + 1000 * v);
+    for (const auto& p : files.train) material.add(load(p), 8000);
+    f.train_voiced_s = material.voiced_s();
+    f.train = material.take();
     for (const auto& p : files.test) {
       auto vf = extractor_.voiced(load(p), 8000);
       f.test_voiced_s += vf.voiced_s;

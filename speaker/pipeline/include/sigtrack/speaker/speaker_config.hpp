@@ -32,12 +32,25 @@ struct BackgroundModelConfig {
   int max_frames = 20000;  // ours: EM on at most this many frames, taken evenly
 };
 
+// Multi-condition training (TrainingMaterial, speech_features.hpp): besides the clean material,
+// `copies` copies of it reverberated with a synthetic room impulse response (a direct impulse and
+// an exponentially decaying Gaussian tail) and with white noise added. Each condition (RT60,
+// direct-to-reverberant ratio, SNR) is drawn uniformly from the ranges for every condition_s of
+// audio, so the models see many rooms, not one.
+struct AugmentationConfig {
+  int copies = 0;             // 0: clean material only
+  double share = 1.0;         // of the recordings each copy covers (taken evenly)
+  double condition_s = 30.0;  // audio per drawn condition (and per normalisation of a copy)
+  double rt60_min_s = 0.2, rt60_max_s = 0.8;
+  double direct_to_reverberant_min_db = -6.0, direct_to_reverberant_max_db = 6.0;
+  double snr_min_db = 5.0, snr_max_db = 20.0;  // white noise below the active speech level
+};
+
 struct EnrolmentConfig {
   MapConfig map;               // relevance factor 16 (Reynolds 2000)
   double min_speech_s = 30.0;  // ours: less voiced speech than this is refused
-  // Multi-condition training (ours): the background model and every speaker are trained on
-  // each recording clean and with white noise at these SNRs (SpeechFeatureExtractor::training).
-  std::vector<double> noise_snr_db;
+  // Multi-condition training (ours): also train on copies of the material in simulated rooms.
+  AugmentationConfig augmentation;
 };
 
 struct IdentificationConfig {

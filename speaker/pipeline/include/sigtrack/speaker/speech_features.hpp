@@ -27,9 +27,6 @@ class SpeechFeatureExtractor {
 
   // A fresh voice activity detector for each call (a recording is its own stream).
   VoicedFeatures voiced(std::span<const float> mono, int sample_rate_hz);
-  std::vector<FeatureMatrix> training(std::span<const float> mono, int sample_rate_hz,
-                                      const std::vector<double>& noise_snr_db, std::uint64_t seed,
-                                      double* voiced_s = nullptr);
 
  private:
   SpeechFeatureConfig config_;
@@ -42,6 +39,48 @@ double active_speech_rms(std::span<const float> x, int sample_rate_hz);
 // x plus white Gaussian noise snr_db below its active speech level (seeded, deterministic).
 std::vector<float> add_noise_at_snr(std::span<const float> x, int sample_rate_hz, double snr_db,
                                     std::uint64_t seed);
+
+// A synthetic room impulse response at `sample_rate_hz`: a unit direct impulse, then Gaussian
+// noise decaying by 60 dB over rt60_s (the diffuse tail of a room, Schroeder's statistical
+// model) with direct_to_reverberant_db less energy than the direct sound; rt60_s long, seeded.
+// rt60_s <= 0: the unit impulse alone.
+std::vector<float> synthetic_room_response(int sample_rate_hz, double rt60_s,
+                                           double direct_to_reverberant_db, std::uint64_t seed);
+
+// One talker's training material (enrolment, or a talker's share of the background model):
+// the voiced frames of each recording added, clean and (augmentation.copies > 0) in simulated
+// rooms with noise (AugmentationConfig). take() gives them normalised as the pipeline normalises
+// a stream: the clean frames with the statistics of all of them, each copy's frames with those
+// of the condition_s of audio that shared one simulated room.
+class TrainingMaterial {
+ public:
+  TrainingMaterial(const SpeechFeatureConfig& features, const AugmentationConfig& augmentation,
+                   std::uint64_t seed);
+  void add(std::span<const float> mono, int sample_rate_hz);
+  double voiced_s() const { return voiced_s_; }  // of the clean material
+  std::vector<FeatureMatrix> take();
+
+ private:
+  struct Copy {
+    std::uint64_t seed = 0;       // the noise, per talker
+    std::uint64_t room_seed = 0;  // the conditions drawn, the same for every talker
+    int conditions = 0;           // drawn so far
+    int rate = 0;                 // the rate rir was made at
+    double rt60_s = 0.0, drr_db = 0.0, snr_db = 0.0;
+    std::vector<float> rir;
+    double audio_s = 0.0;  // in the current condition
+    std::vector<FeatureMatrix> current, done;
+  };
+  void draw(Copy& c, int sample_rate_hz);
+  void close(Copy& c);
+
+  SpeechFeatureExtractor extractor_;
+  AugmentationConfig augmentation_;
+  std::vector<FeatureMatrix> clean_;
+  std::vector<Copy> copies_;
+  double voiced_s_ = 0.0;
+  std::uint64_t recordings_ = 0;
+};
 
 // Normalises the voiced frames of one talker's recordings (of one condition) as the config says:
 // each over itself (normalisation_window_ms 0), or all with the statistics of all of them (the
