@@ -80,6 +80,10 @@ audition:
   # Active audition (issue 4 step 6): while the body turns the motor is loud in the mics.
   motor_noise:
     moving_above_deg_s: 1      # ours: a slower body makes no audible motor noise
+    # ours: a motor that reports its drive (sig-motor) runs while |pwm_duty| is above this; its
+    # velocity at rest is potentiometer noise. Below the 0.085 duty that overcomes the gearbox's
+    # friction (config/motor.yaml ks_duty) the body does not turn; replayed yaws use the velocity.
+    driven_above_pwm_duty: 0.05
     state_timeout_ms: 500      # ours: 5 motor cycles (100 ms, both papers) without a state
     nlms_taps: 32              # ours, 4 channels: NLMS per ear on the two inner mics
     nlms_step: 0.02            # ours: ~70 ms time constant; misadjustment ~1 %
@@ -111,14 +115,22 @@ audition:
   localization:
     # paper: Eqs. (1)-(3) and Table 1 (both papers). gcc_phat (ours, the well-known baseline the
     # issue asks for): steered response of the phase-transformed cross-spectrum over the same
-    # hypotheses with the same head model.
-    method: paper
+    # hypotheses with the same head model. harmonic_srp (ours): each harmonic group's own
+    # steered response (harmonic_srp below), robust in reverberation where Eq. (1) is not.
+    # The default is harmonic_srp: a robot hears people in rooms, and there it is far better than
+    # Eq. (1) (RT60 0.2 s: more blocks within +-10 deg, half the mean error; the RT60 0.4 s demo
+    # scene: 2.5 x the events within +-10 deg); it errs about 1 deg more on average than Eq. (1)
+    # only in a nearly dead room (RT60 0.1 s). Figures: tests/audition/app/test_accuracy_one_talker.
+    # `paper` is the method as printed.
+    method: harmonic_srp
     # The IPD P_h(theta, f) of each hypothesis. epipolar: the papers' auditory epipolar geometry,
     # path difference r(theta + sin theta) (real heads delay low frequencies about 1.5 x more,
     # Kuhn 1977); free_field: d sin theta; sphere (ours): exact rigid-sphere scattering (Duda &
     # Martens 1998), phase and level per frequency; sofa (ours): measured HRTFs; calibration (ours):
-    # a table measured on the robot from a source at known directions.
-    head_model: epipolar
+    # a table measured on the robot from a source at known directions. sphere by default (ours):
+    # it predicts real heads' low-frequency delays and their level differences, which harmonic_srp
+    # steers too (the demo scene: 56 % of events within +-10 deg against 55 % with epipolar).
+    head_model: sphere
     head_radius_m: 0.09          # ours: KEMAR's measured delays fit 9 cm (DATA.md)
     speed_of_sound_m_s: 343      # air at about 20 C
     microphone_distance_m: 0.18  # free_field only: the ears 2 x head_radius_m apart
@@ -131,6 +143,31 @@ audition:
     gcc_phat:
       min_hz: 90                 # ours: the paper's peak band, so both methods see the same band
       max_hz: 3000
+    # ours: score(theta) = sum_h w_h s_h(theta) / sum_h w_h over the group's harmonics h, s_h the
+    # normalised steered power of the head model's two-ear response at f_h against harmonic h's
+    # 2 x 2 spectral matrix summed over the F0 track (evidence_window_ms), w_h = coherence^k.
+    harmonic_srp:
+      min_hz: 90                 # ours: the paper's peak band
+      max_hz: 3000               # no phase unwrapping: harmonics above the IPD limit count too
+      # coherence: w = (|sum C| / sqrt(sum P_L sum P_R))^k, the direct sound keeps a harmonic's
+      # interaural phase steady over the track, reverberation and other voices make it wander;
+      # equal: the plain phase transform. No 1/f weight (it favours the least telling harmonics).
+      weighting: coherence
+      coherence_exponent: 2      # ours: 1-2 measured alike; 4 and more trust too few harmonics
+      # comb: the STFT bins at every multiple n F0 of the group's F0 (the strongest within
+      # +-comb_search_bins), so harmonics the peak picker missed still count; peaks: only those
+      # the peak picker found.
+      evidence: comb
+      comb_search_bins: 1        # ours: 1 bin (11.7 Hz) absorbs a 0.4 % F0 error at 3 kHz
+      # Steer the head model's interaural level too (its IID, from the same sphere / SOFA /
+      # calibration table; 0 for epipolar and free field), not only its phase: tells the sides
+      # apart where few harmonics leave phase-only lobes.
+      interaural_level: true
+      # Precedence (comb only): a frame's harmonic counts with max(onset_floor, 1 - P(lookback
+      # ago) / P(now)), so that rising (direct) sound outweighs the steady or decaying room.
+      # Ours, off (floor 1): floors 0.02-0.3 measured no better on the RT60 0.4 s demo scene.
+      onset_lookback_ms: 90      # ours: the peaks' onset lookback
+      onset_floor: 1
     sphere:
       source_distance_m: 0       # ours: 0 = plane wave (far source), else a point source there
       frequency_step_hz: 10      # ours: table step; linear interpolation errs < 1e-4 rad

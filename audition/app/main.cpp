@@ -22,6 +22,7 @@
 #include "sigtrack/sources/audio_source.hpp"
 #include "sigtrack/sources/capture_config.hpp"
 #include "sigtrack/sources/input_uri.hpp"
+#include "sigtrack/sources/recorder.hpp"
 #include "sigtrack/wire/messages.hpp"
 
 namespace {
@@ -36,21 +37,23 @@ struct Options {
   std::string motor_log;
   std::string separated_dir;
   std::int64_t start_time_ns = -1;  // sim: scene time 0 / a recording's first frame
+  // --record-dir: record what the source reads (sources/recorder.hpp)
+  std::string record_dir;
 };
 
-// The motor log as a time-ordered list of (capture time, yaw rate).
-std::vector<std::pair<clock::Nanos, double>> read_motor_log(const std::string& path) {
+// The motor log's states, in capture-time order.
+std::vector<v1::MotorState> read_motor_log(const std::string& path) {
   auto reader = eventlog::open_log_reader(path);
-  std::vector<std::pair<clock::Nanos, double>> states;
+  std::vector<v1::MotorState> states;
   while (auto rec = reader->next()) {
     if (rec->type != v1::MOTOR_STATE) continue;
     auto msg = eventlog::parse_event(*rec);
-    const auto& m = static_cast<const v1::MotorState&>(*msg);
-    states.emplace_back(m.header().capture_time_ns(), m.velocity_deg_s());
+    states.push_back(static_cast<const v1::MotorState&>(*msg));
   }
   if (reader->error()) throw std::runtime_error("--motor-log: " + reader->error()->message());
-  std::stable_sort(states.begin(), states.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(states.begin(), states.end(), [](const auto& a, const auto& b) {
+    return a.header().capture_time_ns() < b.header().capture_time_ns();
+  });
   return states;
 }
 
@@ -64,16 +67,16 @@ void write_separated(const fs::path& dir, const audition::AuditionPipeline::Sepa
   info.channels = 1;
   info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
   SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
-  if (f == nullptr) throw std::runtime_error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
+  if (f == nullptr)
+    throw std::runtime_error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
   sf_writef_float(f, t.samples.data(), static_cast<sf_count_t>(t.samples.size()));
   sf_close(f);
 }
 
 int run(node::NodeContext& ctx, const Options& o) {
   const auto params = ctx.params();
-  const auto audition_cfg =
-      audition::load_audition_config(params.section("audition"), ctx.cycle_ms(),
-                                     fs::path(ctx.common().config_path).parent_path());
+  const auto audition_cfg = audition::load_audition_config(
+      params.section("audition"), ctx.cycle_ms(), fs::path(ctx.common().config_path).parent_path());
   const auto source_section = params.optional_section("source");
   const int sample_rate_hz = audition_cfg.spectrum.stft.sample_rate_hz;
   std::string input = o.input;
@@ -111,6 +114,11 @@ int run(node::NodeContext& ctx, const Options& o) {
     return 2;
   }
   if (o.start_time_ns >= 0) so.start_time_ns = o.start_time_ns;
+  // Batch on the simulator with a motor log replays a closed loop: the log's states turn the
+  // rendered body as they did live, in the log's time base (scene time 0 at 0 unless given).
+  const bool replay_loop =
+      batch && uri.scheme == sources::InputUri::Scheme::kSim && !o.motor_log.empty();
+  if (replay_loop && o.start_time_ns < 0) so.start_time_ns = 0;
   // The simulator renders the channels asked for; a recording must have at least the ears.
   if (uri.scheme == sources::InputUri::Scheme::kSim) so.expect_channels = channels;
 
@@ -118,7 +126,7 @@ int run(node::NodeContext& ctx, const Options& o) {
   auto body_yaw = std::make_shared<sim::BodyYawFeed>();
   sim::register_live_sources(body_yaw);
 
-  std::vector<std::pair<clock::Nanos, double>> motor_log;
+  std::vector<v1::MotorState> motor_log;
   if (!o.motor_log.empty()) {
     motor_log = read_motor_log(o.motor_log);
     ctx.log().info("motor log {}: {} motor states", o.motor_log, motor_log.size());
@@ -132,12 +140,14 @@ int run(node::NodeContext& ctx, const Options& o) {
   }
   clock::Clock& clk = rt != nullptr ? rt->clock() : static_cast<clock::Clock&>(steady);
   auto source = sources::open_audio_source(uri, so, clk);
+  source = sources::wrap_node_source(std::move(source), uri, so, clk, o.record_dir, ctx.name());
   const auto format = source->format();
   if (format.channels != channels && !(channels == 2 && format.channels >= 2)) {
     ctx.log().error("{} has {} channel(s); sig-sound needs {} ({})", source->describe(),
                     format.channels, channels == 2 ? "at least 2" : "4",
-                    channels == 2 ? "left and right ear"
-                                  : "left ear, right ear, inner left, inner right: source.channels = 4");
+                    channels == 2
+                        ? "left and right ear"
+                        : "left ear, right ear, inner left, inner right: source.channels = 4");
     return 2;
   }
   audition::AuditionPipeline pipeline(audition_cfg,
@@ -146,7 +156,7 @@ int run(node::NodeContext& ctx, const Options& o) {
   ctx.log().info("input {}; {}", source->describe(), pipeline.describe());
 
   std::mutex motor_mu;
-  std::vector<std::pair<clock::Nanos, double>> pending_motor;  // from the network
+  std::vector<v1::MotorState> pending_motor;  // from the network
   std::unique_ptr<eventlog::EventLogWriter> writer;
   if (batch) {
     writer = eventlog::open_log_writer(o.events_out);
@@ -156,14 +166,18 @@ int run(node::NodeContext& ctx, const Options& o) {
                     const auto& s = static_cast<const v1::MotorState&>(m);
                     sim::update_from_motor_state(*body_yaw, s);
                     std::lock_guard lock(motor_mu);
-                    pending_motor.emplace_back(s.header().local_capture_time_ns(),
-                                               s.velocity_deg_s());
+                    pending_motor.push_back(s);
+                    // The pipeline's frames are in this node's clock.
+                    pending_motor.back().mutable_header()->set_capture_time_ns(
+                        s.header().local_capture_time_ns());
                   });
     rt->start();
   }
 
   std::vector<v1::SoundEvent> events;
   std::size_t next_motor = 0;
+  std::size_t next_feed = 0;  // replay_loop: motor states handed to the simulator so far
+  clock::Nanos read_end_ns = so.start_time_ns.value_or(0);
   std::uint64_t sequence = 0;
   const auto hop = static_cast<std::size_t>(pipeline.hop_samples());
   double last_progress_s = 0.0;
@@ -171,6 +185,13 @@ int run(node::NodeContext& ctx, const Options& o) {
   const auto wall_start = steady.now_ns();
   for (;;) {
     if (rt != nullptr && rt->stop_requested()) break;
+    if (replay_loop) {
+      // What a live source would know when this block's last frame is captured.
+      read_end_ns += sources::frame_offset_ns(hop, format.sample_rate_hz);
+      while (next_feed < motor_log.size() &&
+             motor_log[next_feed].header().capture_time_ns() <= read_end_ns)
+        sim::update_from_motor_state(*body_yaw, motor_log[next_feed++]);
+    }
     auto block = source->read(hop);
     if (!block) break;
     if (channels == 2 && block->format.channels > 2) {  // keep the ears only
@@ -184,13 +205,14 @@ int run(node::NodeContext& ctx, const Options& o) {
     }
     const auto block_end =
         block->capture_time_ns + sources::frame_offset_ns(block->frames(), format.sample_rate_hz);
-    while (next_motor < motor_log.size() && motor_log[next_motor].first <= block_end) {
-      pipeline.on_motor_state(motor_log[next_motor].first, motor_log[next_motor].second);
+    while (next_motor < motor_log.size() &&
+           motor_log[next_motor].header().capture_time_ns() <= block_end) {
+      pipeline.on_motor_state(motor_log[next_motor]);
       ++next_motor;
     }
     {
       std::lock_guard lock(motor_mu);
-      for (const auto& [t, v] : pending_motor) pipeline.on_motor_state(t, v);
+      for (const auto& s : pending_motor) pipeline.on_motor_state(s);
       pending_motor.clear();
     }
     events.clear();
@@ -250,9 +272,12 @@ int main(int argc, char** argv) {
     app.add_option("--events-out", o.events_out,
                    "Batch mode: write sound events here (.jsonl or .siglog), no network");
     app.add_option("--motor-log", o.motor_log,
-                   "Batch mode: motor states (.jsonl/.siglog) for motor-noise handling");
+                   "Batch mode: motor states (.jsonl/.siglog) for motor-noise handling; with a "
+                   "sim: input they also turn the rendered body (a closed loop replayed)");
     app.add_option("--separated-dir", o.separated_dir,
                    "Write each separated harmonic stream as a WAV file here");
+    app.add_option("--record-dir", o.record_dir,
+                   "Record what the node reads here (all channels as WAV + time sidecar)");
     app.add_option("--start-time-ns", o.start_time_ns,
                    "Capture time of the first frame (sim: scene time 0), in the node's clock");
   };

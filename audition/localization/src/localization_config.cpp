@@ -16,8 +16,10 @@ constexpr double kGridFitTolerance = 1e-9;
 constexpr double kMaxTableStep_hz = 100.0;
 
 LocalizationMethod read_method(const config::Section& s) {
-  const std::string m = s.get_choice("method", "paper", {"paper", "gcc_phat"});
-  return m == "paper" ? LocalizationMethod::kPaper : LocalizationMethod::kGccPhat;
+  const std::string m = s.get_choice("method", "paper", {"paper", "gcc_phat", "harmonic_srp"});
+  if (m == "gcc_phat") return LocalizationMethod::kGccPhat;
+  if (m == "harmonic_srp") return LocalizationMethod::kHarmonicSrp;
+  return LocalizationMethod::kPaper;
 }
 
 HeadModelKind read_head_kind(const config::Section& s) {
@@ -111,7 +113,7 @@ std::vector<double> AzimuthGridConfig::azimuths_deg() const {
 }
 
 double LocalizationConfig::max_frequency_hz() const {
-  return std::max({ipd_max_hz, iid.max_hz, gcc_phat_max_hz});
+  return std::max({ipd_max_hz, iid.max_hz, gcc_phat_max_hz, harmonic_srp.max_hz});
 }
 
 LocalizationConfig load_localization_config(const config::Section& audition) {
@@ -143,6 +145,23 @@ LocalizationConfig load_localization_config(const config::Section& audition) {
       if (!(cfg.gcc_phat_max_hz > cfg.gcc_phat_min_hz)) {
         throw gcc->error("max_hz", "must be greater than min_hz");
       }
+    }
+    if (const auto srp = loc->optional_section("harmonic_srp")) {
+      auto& h = cfg.harmonic_srp;
+      h.min_hz = srp->get_in_range<double>("min_hz", h.min_hz, 0.0, 1e5);
+      h.max_hz = srp->get_in_range<double>("max_hz", h.max_hz, 0.0, 1e5);
+      if (!(h.max_hz > h.min_hz)) throw srp->error("max_hz", "must be greater than min_hz");
+      h.weighting = srp->get_choice("weighting", "coherence", {"coherence", "equal"}) == "equal"
+                        ? SrpWeighting::kEqual
+                        : SrpWeighting::kCoherence;
+      h.coherence_exponent =
+          srp->get_in_range<double>("coherence_exponent", h.coherence_exponent, 0.0, 16.0);
+      h.comb = srp->get_choice("evidence", "comb", {"comb", "peaks"}) == "comb";
+      h.comb_search_bins = srp->get_in_range<int>("comb_search_bins", h.comb_search_bins, 0, 16);
+      h.interaural_level = srp->get<bool>("interaural_level", h.interaural_level);
+      h.onset_lookback_ms =
+          srp->get_in_range<double>("onset_lookback_ms", h.onset_lookback_ms, 1.0, 1e4);
+      h.onset_floor = srp->get_in_range<double>("onset_floor", h.onset_floor, 0.0, 1.0);
     }
   }
   const double nyquist_hz = cfg.head.sample_rate_hz / 2.0;

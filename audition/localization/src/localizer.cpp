@@ -204,11 +204,77 @@ LocalizationResult GccPhatLocalizer::localize(std::span<const InterauralBin> bin
   return r;
 }
 
+double interaural_coherence(const InterauralBin& bin) {
+  const double p = bin.power_left * bin.power_right;
+  if (!(p > 0.0)) return 0.0;
+  return std::min(1.0, std::abs(bin.cross) / std::sqrt(p));
+}
+
+HarmonicSrpLocalizer::HarmonicSrpLocalizer(const LocalizationConfig& config,
+                                           std::shared_ptr<const InterauralModel> model)
+    : config_(config), model_(std::move(model)), azimuths_(config.azimuth.azimuths_deg()) {
+  check_model(model_, "HarmonicSrpLocalizer");
+}
+
+std::vector<double> HarmonicSrpLocalizer::steered_response(std::span<const InterauralBin> bins,
+                                                           int* used) const {
+  const HarmonicSrpConfig& c = config_.harmonic_srp;
+  std::vector<double> score(azimuths_.size(), 0.0);
+  double weight_sum = 0.0;
+  int n = 0;
+  for (const InterauralBin& bin : bins) {
+    const double f = bin.frequency_hz;
+    if (f < c.min_hz || f > c.max_hz || !(std::abs(bin.cross) > 0.0)) continue;
+    const double w = c.weighting == SrpWeighting::kEqual
+                         ? 1.0
+                         : std::pow(interaural_coherence(bin), c.coherence_exponent);
+    if (!(w > 0.0)) continue;
+    const double phase = std::arg(bin.cross);
+    const double trace = bin.power_left + bin.power_right;
+    for (std::size_t i = 0; i < azimuths_.size(); ++i) {
+      const double ipd = model_->ipd_rad(azimuths_[i], f);
+      if (c.interaural_level && trace > 0.0) {
+        // a^H R a / (|a|^2 tr R) with R = [P_L C; C* P_R], in [0, 1]; mapped to [-1, 1] like the
+        // phase-only cosine (0 = no evidence either way).
+        const double rho = std::pow(10.0, model_->iid_db(azimuths_[i], f) / 20.0);
+        const double power = rho * bin.power_left + bin.power_right / rho +
+                             2.0 * std::abs(bin.cross) * std::cos(phase - ipd);
+        score[i] += w * (2.0 * power / ((rho + 1.0 / rho) * trace) - 1.0);
+      } else {
+        score[i] += w * std::cos(phase - ipd);
+      }
+    }
+    weight_sum += w;
+    ++n;
+  }
+  if (weight_sum > 0.0) {
+    for (double& v : score) v /= weight_sum;
+  }
+  if (used != nullptr) *used = n;
+  return score;
+}
+
+LocalizationResult HarmonicSrpLocalizer::localize(std::span<const InterauralBin> bins) const {
+  LocalizationResult r;
+  const std::vector<double> score = steered_response(bins, &r.ipd_bins);
+  r.iid_sum_db = iid_sum_db(bins, config_.iid.min_hz, config_.iid.max_hz, &r.iid_bins);
+  const auto order =
+      ranked(azimuths_.size(), config_.n_best_directions, [&](std::size_t a, std::size_t b) {
+        if (score[a] != score[b]) return score[a] > score[b];
+        return std::abs(azimuths_[a]) < std::abs(azimuths_[b]);
+      });
+  for (std::size_t i : order) r.n_best.push_back({azimuths_[i], std::clamp(score[i], 0.0, 1.0)});
+  return r;
+}
+
 std::unique_ptr<Localizer> make_localizer(const LocalizationConfig& config,
                                           std::shared_ptr<const InterauralModel> model) {
   if (model == nullptr) model = make_interaural_model(config);
   if (config.method == LocalizationMethod::kGccPhat) {
     return std::make_unique<GccPhatLocalizer>(config, std::move(model));
+  }
+  if (config.method == LocalizationMethod::kHarmonicSrp) {
+    return std::make_unique<HarmonicSrpLocalizer>(config, std::move(model));
   }
   return std::make_unique<PaperLocalizer>(config, std::move(model));
 }

@@ -26,6 +26,8 @@ AuditionConfig load_audition_config(const config::Section& audition, double cycl
   if (const auto m = audition.optional_section("motor_noise")) {
     c.motor_noise.moving_above_deg_s =
         m->get_in_range<double>("moving_above_deg_s", c.motor_noise.moving_above_deg_s, 0.0, 1e3);
+    c.motor_noise.driven_above_pwm_duty = m->get_in_range<double>(
+        "driven_above_pwm_duty", c.motor_noise.driven_above_pwm_duty, 0.0, 1.0);
     c.motor_noise.state_timeout_ms =
         m->get_in_range<double>("state_timeout_ms", c.motor_noise.state_timeout_ms, 1.0, 1e5);
     c.motor_noise.two_channel_margin_db = m->get_in_range<double>(
@@ -51,8 +53,8 @@ struct AuditionPipeline::Impl {
   std::optional<HarmonicSeparator> separator;
   AuditionStats stats;
 
-  // Motor states: (capture time, |yaw rate|), ascending; a few seconds kept.
-  std::deque<std::pair<clock::Nanos, double>> motor;
+  // Motor states: (capture time, whether the motor runs), ascending; a few seconds kept.
+  std::deque<std::pair<clock::Nanos, bool>> motor;
 
   // Two-channel motor-noise suppression: the mean power per bin while the motor runs.
   std::vector<double> motor_psd;
@@ -63,6 +65,18 @@ struct AuditionPipeline::Impl {
   int gcc_first_bin = 0, gcc_last_bin = -1;
   std::deque<std::vector<InterauralBin>> gcc_frames;
   std::size_t gcc_window_frames = 1;
+
+  // Harmonic steered response on the comb: per F0 track, per frame of the evidence window, the
+  // cross-spectra at the multiples of the group's F0 (index = harmonic number - 1).
+  bool comb = false;
+  struct CombFrame {
+    std::uint64_t frame_index;
+    std::vector<InterauralBin> harmonics;
+  };
+  std::map<std::uint64_t, std::deque<CombFrame>> comb_tracks;
+  // The ears' power per bin of the last frames (newest last), for the precedence weight.
+  std::deque<std::vector<double>> past_power;
+  std::size_t onset_lookback_frames = 1;
 
   PeakFrame peak_frame;
   std::vector<float> ears;
@@ -76,7 +90,9 @@ struct AuditionPipeline::Impl {
         peaks(config.spectrum),
         tracker(config.harmonics, stft.frame_period_s()),
         localizer(make_localizer(config.localization)),
-        gcc_phat(config.localization.method == LocalizationMethod::kGccPhat) {
+        gcc_phat(config.localization.method == LocalizationMethod::kGccPhat),
+        comb(config.localization.method == LocalizationMethod::kHarmonicSrp &&
+             config.localization.harmonic_srp.comb) {
     if (f.channels != 2 && f.channels != 4)
       throw std::invalid_argument(fmt::format(
           "sig-sound takes 2 channels (left, right ear) or 4 (ears + inner body microphones), "
@@ -92,12 +108,17 @@ struct AuditionPipeline::Impl {
     motor_psd_beta =
         1.0 - std::exp(-hop_s / (config.motor_noise.two_channel_time_constant_ms / 1e3));
     const double bin_hz = stft.bin_hz();
-    gcc_first_bin = std::max(1, static_cast<int>(std::ceil(config.localization.gcc_phat_min_hz / bin_hz)));
-    gcc_last_bin = std::min(stft.bins() - 1,
-                            static_cast<int>(std::floor(config.localization.gcc_phat_max_hz / bin_hz)));
+    gcc_first_bin =
+        std::max(1, static_cast<int>(std::ceil(config.localization.gcc_phat_min_hz / bin_hz)));
+    gcc_last_bin =
+        std::min(stft.bins() - 1,
+                 static_cast<int>(std::floor(config.localization.gcc_phat_max_hz / bin_hz)));
+    onset_lookback_frames = std::max<std::size_t>(
+        1, static_cast<std::size_t>(
+               std::lround(config.localization.harmonic_srp.onset_lookback_ms / (hop_s * 1e3))));
     gcc_window_frames = std::max<std::size_t>(
-        1, static_cast<std::size_t>(std::lround(config.harmonics.tracking.evidence_window_ms /
-                                                 (hop_s * 1e3))));
+        1, static_cast<std::size_t>(
+               std::lround(config.harmonics.tracking.evidence_window_ms / (hop_s * 1e3))));
   }
 
   static AuditionConfig with_channels(AuditionConfig c) {
@@ -112,16 +133,14 @@ struct AuditionPipeline::Impl {
                                      [](clock::Nanos v, const auto& s) { return v < s.first; });
     if (it == motor.begin()) {
       // No state before t: a state shortly after still tells (the network delivers late).
-      if (it != motor.end() && it->first - t <= timeout)
-        return it->second > config.motor_noise.moving_above_deg_s;
+      if (it != motor.end() && it->first - t <= timeout) return it->second;
       return false;
     }
     const auto& s = *std::prev(it);
     if (t - s.first > timeout) return false;
-    bool moving = s.second > config.motor_noise.moving_above_deg_s;
+    bool moving = s.second;
     // A body that starts or stops between two states: count the frame as moving if either is.
-    if (it != motor.end() && it->first - t <= timeout)
-      moving = moving || it->second > config.motor_noise.moving_above_deg_s;
+    if (it != motor.end() && it->first - t <= timeout) moving = moving || it->second;
     return moving;
   }
 
@@ -175,6 +194,69 @@ struct AuditionPipeline::Impl {
     return sum;
   }
 
+  // The track's comb evidence after this frame: the bins nearest n F0 (n = 1, 2, ... within the
+  // steered band), summed harmonic by harmonic over the track's frames in the evidence window.
+  std::vector<InterauralBin> comb_bins(const StftFrame& frame, const F0TrackUpdate& u) {
+    const auto& c = config.localization.harmonic_srp;
+    const double f0 = u.group.f0_hz;
+    const double bin_hz = stft.bin_hz();
+    const auto l = frame.channel(0);
+    const auto r = frame.channel(1);
+    CombFrame now{frame.index, {}};
+    if (f0 > 0.0) {
+      for (int n = 1; n * f0 <= c.max_hz; ++n) {
+        const double f = n * f0;
+        const int centre = static_cast<int>(std::lround(f / bin_hz));
+        int best = -1;
+        double best_power = -1.0;
+        for (int k = centre - c.comb_search_bins; k <= centre + c.comb_search_bins; ++k) {
+          if (k < 1 || k >= frame.bins) continue;
+          const double p =
+              std::norm(l[static_cast<std::size_t>(k)]) + std::norm(r[static_cast<std::size_t>(k)]);
+          if (p > best_power) best_power = p, best = k;
+        }
+        InterauralBin b;
+        b.frequency_hz = f;
+        if (best >= 0 && f >= c.min_hz) {
+          const std::complex<double> xl = l[static_cast<std::size_t>(best)];
+          const std::complex<double> xr = r[static_cast<std::size_t>(best)];
+          // Precedence: a frame whose harmonic rose over the lookback holds the direct sound.
+          double w = 1.0;
+          if (c.onset_floor < 1.0) {
+            const double before = past_power.size() >= onset_lookback_frames
+                                      ? past_power.front()[static_cast<std::size_t>(best)]
+                                      : 0.0;
+            w = std::max(c.onset_floor, best_power > 0.0 ? 1.0 - before / best_power : 0.0);
+          }
+          b.cross = w * xl * std::conj(xr);
+          b.power_left = w * std::norm(xl);
+          b.power_right = w * std::norm(xr);
+          b.frames = 1;
+        }
+        now.harmonics.push_back(b);
+      }
+    }
+    auto& window = comb_tracks[u.track_id];
+    window.push_back(std::move(now));
+    while (!window.empty() && window.front().frame_index + gcc_window_frames <= frame.index)
+      window.pop_front();
+    std::vector<InterauralBin> sum;
+    for (const CombFrame& cf : window) {
+      if (sum.size() < cf.harmonics.size()) sum.resize(cf.harmonics.size());
+      for (std::size_t i = 0; i < cf.harmonics.size(); ++i) {
+        if (cf.harmonics[i].frames > 0) accumulate(sum[i], cf.harmonics[i]);
+      }
+    }
+    std::erase_if(sum, [](const InterauralBin& b) { return b.frames == 0; });
+    return sum;
+  }
+
+  void forget_old_comb_tracks(std::uint64_t frame_index) {
+    std::erase_if(comb_tracks, [&](const auto& kv) {
+      return kv.second.empty() || kv.second.back().frame_index + gcc_window_frames <= frame_index;
+    });
+  }
+
   void on_frame(const StftFrame& frame, std::vector<v1::SoundEvent>& events) {
     ++stats.frames;
     peaks.process(frame, peak_frame);
@@ -188,15 +270,23 @@ struct AuditionPipeline::Impl {
     if (gcc_phat && !updates.empty()) full_band = gcc_bins(frame);
     std::vector<F0TrackUpdate> voiced;
     std::uint32_t group_index = 0;
+    if (comb) forget_old_comb_tracks(frame.index);
+    if (comb && config.localization.harmonic_srp.onset_floor < 1.0 && past_power.empty()) {
+      past_power.emplace_back(static_cast<std::size_t>(frame.bins), 0.0);
+    }
     for (const auto& u : updates) {
       ++stats.groups;
+      // The comb follows every frame of a track, voiced or not yet, as its peak evidence does.
+      std::vector<InterauralBin> comb_evidence;
+      if (comb) comb_evidence = comb_bins(frame, u);
       if (!u.voiced) {
         ++stats.rejected_groups;
         continue;
       }
       voiced.push_back(u);
-      const LocalizationResult loc =
-          gcc_phat ? localizer->localize(full_band) : localizer->localize(u.evidence);
+      const LocalizationResult loc = gcc_phat ? localizer->localize(full_band)
+                                     : comb   ? localizer->localize(comb_evidence)
+                                              : localizer->localize(u.evidence);
       if (loc.n_best.empty()) continue;
       v1::SoundEvent e;
       auto* h = e.mutable_header();
@@ -229,9 +319,19 @@ struct AuditionPipeline::Impl {
       events.push_back(std::move(e));
       ++stats.events;
     }
+    if (comb && config.localization.harmonic_srp.onset_floor < 1.0) remember_power(frame);
     if (separator) {
       for (auto& chunk : separator->process(frame, voiced)) add_chunk(std::move(chunk));
     }
+  }
+
+  void remember_power(const StftFrame& frame) {
+    std::vector<double> p(static_cast<std::size_t>(frame.bins));
+    const auto l = frame.channel(0);
+    const auto r = frame.channel(1);
+    for (std::size_t k = 0; k < p.size(); ++k) p[k] = std::norm(l[k]) + std::norm(r[k]);
+    past_power.push_back(std::move(p));
+    while (past_power.size() > onset_lookback_frames) past_power.pop_front();
   }
 
   void add_chunk(SeparatedChunk chunk) {
@@ -249,15 +349,16 @@ struct AuditionPipeline::Impl {
   }
 };
 
-AuditionPipeline::AuditionPipeline(const AuditionConfig& config,
-                                   const sources::AudioFormat& format)
+AuditionPipeline::AuditionPipeline(const AuditionConfig& config, const sources::AudioFormat& format)
     : impl_(std::make_unique<Impl>(config, format)) {}
 
 AuditionPipeline::~AuditionPipeline() = default;
 
-void AuditionPipeline::on_motor_state(clock::Nanos capture_time_ns, double velocity_deg_s) {
-  auto& m = impl_->motor;
-  const std::pair<clock::Nanos, double> s{capture_time_ns, std::abs(velocity_deg_s)};
+namespace {
+
+void add_motor_sample(std::deque<std::pair<clock::Nanos, bool>>& m, clock::Nanos capture_time_ns,
+                      bool running) {
+  const std::pair<clock::Nanos, bool> s{capture_time_ns, running};
   if (m.empty() || m.back().first <= capture_time_ns)
     m.push_back(s);
   else
@@ -267,6 +368,37 @@ void AuditionPipeline::on_motor_state(clock::Nanos capture_time_ns, double veloc
   // Keep what the frames still to come can ask about: a few seconds behind the newest.
   const auto keep = static_cast<clock::Nanos>(5e9);
   while (m.size() > 2 && m.back().first - m.front().first > keep) m.pop_front();
+}
+
+}  // namespace
+
+void AuditionPipeline::on_motor_state(clock::Nanos capture_time_ns, double velocity_deg_s) {
+  add_motor_sample(impl_->motor, capture_time_ns,
+                   std::abs(velocity_deg_s) > impl_->config.motor_noise.moving_above_deg_s);
+}
+
+void AuditionPipeline::on_motor_state(const v1::MotorState& state) {
+  const auto& c = impl_->config.motor_noise;
+  bool running = false;
+  switch (state.mode()) {
+    case v1::MOTOR_IDLE:
+    case v1::MOTOR_TRACKING:
+    case v1::MOTOR_HOLDING:
+      // The drive is what makes the noise: at rest a potentiometer's velocity reads noise.
+      running = std::abs(state.pwm_duty()) > c.driven_above_pwm_duty;
+      break;
+    case v1::MOTOR_ERROR:
+      running = false;  // "sensor lost or out of range: PWM off" (sigtrack.proto)
+      break;
+    default:  // MOTOR_REPLAY, unspecified: a recorded yaw, no drive
+      running = std::abs(state.velocity_deg_s()) > c.moving_above_deg_s;
+      break;
+  }
+  add_motor_sample(impl_->motor, state.header().capture_time_ns(), running);
+}
+
+bool AuditionPipeline::motor_running_at(clock::Nanos capture_time_ns) const {
+  return impl_->moving_at(capture_time_ns);
 }
 
 void AuditionPipeline::process(const sources::AudioBlock& block,
@@ -281,8 +413,8 @@ void AuditionPipeline::process(const sources::AudioBlock& block,
   std::span<const float> ears(block.samples);
   if (d.canceller) {
     // Adapt while the body turns (at the block's middle; blocks are one hop long).
-    const auto mid = block.capture_time_ns +
-                     sources::frame_offset_ns(frames / 2, block.format.sample_rate_hz);
+    const auto mid =
+        block.capture_time_ns + sources::frame_offset_ns(frames / 2, block.format.sample_rate_hz);
     d.ears.resize(2 * frames);
     d.canceller->process(block.samples.data(), frames, d.moving_at(mid), d.ears.data());
     ears = d.ears;
@@ -319,9 +451,13 @@ std::string AuditionPipeline::describe() const {
       "frame {} samples, hop {} ({:.1f} ms), {} localizer, head model {}, {} channels{}",
       c.spectrum.stft.frame_size, c.spectrum.stft.hop_size,
       1e3 * c.spectrum.stft.hop_size / c.spectrum.stft.sample_rate_hz,
-      impl_->gcc_phat ? "GCC-PHAT" : "paper (IPD+IID, Dempster-Shafer)",
+      c.localization.method == LocalizationMethod::kGccPhat ? "GCC-PHAT"
+      : c.localization.method == LocalizationMethod::kHarmonicSrp
+          ? "harmonic steered response (coherence-weighted PHAT)"
+          : "paper (IPD+IID, Dempster-Shafer)",
       make_interaural_model(c.localization)->describe(), impl_->format.channels,
-      impl_->canceller ? ", NLMS motor-noise cancellation" : ", two-channel motor-noise suppression");
+      impl_->canceller ? ", NLMS motor-noise cancellation"
+                       : ", two-channel motor-noise suppression");
 }
 
 }  // namespace sigtrack::audition

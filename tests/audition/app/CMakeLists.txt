@@ -25,3 +25,11 @@ sigtrack_sound_app_test(test_sound_motor_noise test_motor_noise.cpp 180)
 # The harness itself (scorer, voicing rule, rendered truth), without sig-sound.
 sigtrack_add_test(test_sound_scenes SOURCES test_sound_scenes.cpp DEPS sigtrack_test_sound_scenes
   LABELS unit TIMEOUT 60)
+# sig-sound on the simulator's live source (sim:), closed loop replayed from a motor log.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_live_sim.cpp)
+  sigtrack_add_test(test_sound_live_sim SOURCES test_live_sim.cpp
+    DEPS sigtrack_test_sound_scenes sigtrack::sim_render LABELS integration TIMEOUT 120)
+  if(TARGET sig-sound)
+    add_dependencies(test_sound_live_sim sig-sound)
+  endif()
+endif()

@@ -46,7 +46,8 @@ void PrintTo(const Condition& c, std::ostream* os) { *os << c.name(); }
 struct Measured {
   SceneScore paper;
   SceneScore baseline;
-  std::string paper_name, baseline_name;
+  SceneScore srp;  // the harmonic steered response (method harmonic_srp)
+  std::string paper_name, baseline_name, srp_name;
 };
 
 const Scene& scene_for(Head head, double rt60_s) {
@@ -86,21 +87,31 @@ const Measured& measure(const Condition& c) {
   write_scene_wav(scene, wav, {.snr_db = c.snr_db});
   const Localizer paper{"paper", crossed_head_model(c.head)};
   const Localizer gcc{"gcc_phat", crossed_head_model(c.head)};
-  const auto runs = run_sig_sound_all(
-      {{wav, tag + "-paper", paper.args()}, {wav, tag + "-gcc", gcc.args()}}, work_dir(kTag));
+  const Localizer srp{"harmonic_srp", crossed_head_model(c.head)};
+  const auto runs = run_sig_sound_all({{wav, tag + "-paper", paper.args()},
+                                       {wav, tag + "-gcc", gcc.args()},
+                                       {wav, tag + "-srp", srp.args()}},
+                                      work_dir(kTag));
   for (const auto& r : runs) {
     if (r.exit_code != 0) {
       ADD_FAILURE() << "sig-sound failed on " << tag << ":\n" << r.err;
     }
   }
   if (keeping_files()) write_truth(scene, work_dir(kTag) / (tag + ".truth.txt"));
-  Measured m{score(scene, runs[0].events), score(scene, runs[1].events), paper.name(), gcc.name()};
-  std::printf("%s\n  %-16s %s\n  %-16s %s\n  per direction (paper / baseline MAE, deg):",
-              c.name().c_str(), m.paper_name.c_str(), m.paper.summary().c_str(),
-              m.baseline_name.c_str(), m.baseline.summary().c_str());
+  Measured m{score(scene, runs[0].events),
+             score(scene, runs[1].events),
+             score(scene, runs[2].events),
+             paper.name(),
+             gcc.name(),
+             srp.name()};
+  std::printf(
+      "%s\n  %-20s %s\n  %-20s %s\n  %-20s %s\n  per direction (paper / baseline / srp MAE, "
+      "deg):",
+      c.name().c_str(), m.paper_name.c_str(), m.paper.summary().c_str(), m.baseline_name.c_str(),
+      m.baseline.summary().c_str(), m.srp_name.c_str(), m.srp.summary().c_str());
   for (std::size_t i = 0; i < kAzimuthsDeg.size(); ++i) {
-    std::printf(" %+.0f: %.1f/%.1f", kAzimuthsDeg[i], m.paper.talkers[i].mae_deg(),
-                m.baseline.talkers[i].mae_deg());
+    std::printf(" %+.0f: %.1f/%.1f/%.1f", kAzimuthsDeg[i], m.paper.talkers[i].mae_deg(),
+                m.baseline.talkers[i].mae_deg(), m.srp.talkers[i].mae_deg());
   }
   std::printf(
       "\n  sig-sound wall time %.2f s (paper) and %.2f s (baseline, run alongside) for "
@@ -197,12 +208,57 @@ TEST(OneTalkerMae, AtMost8DegreesAtRt60Of200Ms) {
   }
 }
 
+// The harmonic steered response (method harmonic_srp, ours), on the same WAVs. Measured with the
+// pipeline of 2026-12-13 (MAE deg and share within +-10 deg, harmonic_srp / paper / GCC-PHAT):
+//   KEMAR scenes, sphere model:
+//     RT60 0.1 SNR 20  MAE 3.30 / 2.29 / 2.73, within 81.6 / 81.6 / 80.5 %
+//     RT60 0.1 SNR 10  MAE 3.45 / 2.22 / 3.10, within 63.7 / 63.7 / 62.9 %
+//     RT60 0.2 SNR 20  MAE 3.70 / 7.62 / 3.42, within 86.1 / 77.2 / 85.0 %
+//     RT60 0.2 SNR 10  MAE 3.74 / 8.61 / 3.82, within 71.5 / 62.5 / 70.4 %
+//   sphere scenes, KEMAR model:
+//     RT60 0.1 SNR 20  MAE 3.53 / 4.28 / 3.81, within 80.1 / 80.1 / 79.0 %
+//     RT60 0.1 SNR 10  MAE 4.17 / 3.83 / 4.50, within 66.7 / 67.4 / 65.9 %
+//     RT60 0.2 SNR 20  MAE 3.83 / 7.01 / 3.22, within 79.4 / 70.8 / 78.7 %
+//     RT60 0.2 SNR 10  MAE 4.92 / 5.94 / 3.33, within 64.4 / 61.0 / 67.0 %
+// In a room (RT60 0.2 s) it beats Eq. (1)-(3) in both measures in every condition: asserted
+// strictly (same WAV, same scoring rule, so no tolerance).
+TEST(HarmonicSrp, BeatsThePaperMethodAtRt60Of200Ms) {
+  for (Head h : {Head::kKemar, Head::kSphere}) {
+    for (double snr : {20.0, 10.0}) {
+      const Condition c{h, 0.2, snr};
+      const Measured& m = measure(c);
+      EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << c.name();
+      EXPECT_GT(m.srp.share_within(), m.paper.share_within()) << c.name();
+    }
+  }
+}
+
+// The issue's mean-error bounds (<= 5 deg at RT60 0.1 s, <= 8 deg at 0.2 s, SNR 20 dB) hold for
+// it too (3.30-3.83 deg today).
+TEST(HarmonicSrp, MaeWithinTheIssuesBounds) {
+  for (Head h : {Head::kKemar, Head::kSphere}) {
+    EXPECT_LE(measure({h, 0.1, 20.0}).srp.mae_deg(), 5.0) << head_name(h);
+    EXPECT_LE(measure({h, 0.2, 20.0}).srp.mae_deg(), 8.0) << head_name(h);
+  }
+}
+
+// Next to GCC-PHAT, a regression guard at today's level (figures above): at most 5 points fewer
+// blocks within +-10 deg (worst today -2.6, sphere scenes, RT60 0.2 s, SNR 10 dB) and at most
+// 1.6 x its mean error (worst today 1.48 x, same condition).
+TEST_P(OneTalker, HarmonicSrpNoWorseThanTheBaselineByMoreThanToday) {
+  const Measured& m = measure(GetParam());
+  EXPECT_GE(m.srp.share_within(), m.baseline.share_within() - 0.05) << GetParam().name();
+  EXPECT_LE(m.srp.mae_deg(), 1.6 * m.baseline.mae_deg()) << GetParam().name();
+}
+
 // Issue 4: >= 85 % of the voiced 0.1 s blocks within +-10 deg (SNR 20 dB; a voiced block without
 // any event counts as a miss). NOT MET YET: 81.6 % (KEMAR scenes, RT60 0.1 s), 80.1 % (sphere
 // scenes, 0.1 s), 77.2 % (KEMAR, 0.2 s), 70.8 % (sphere, 0.2 s). What limits it is mostly the
 // blocks with no event at all (coverage 80-87 %: about half of them the first 0.1 s of a voiced
 // run, before an F0 track has lasted the voicing gate's 3 frames), and GCC-PHAT on the same
-// events reaches 79-85 %. Held at today's level by OneTalker.ShareWithin10DegreesAtLeastToday.
+// events reaches 79-85 %, harmonic_srp 79.4-86.1 % (only KEMAR scenes at RT60 0.2 s pass; the
+// coverage, 80-87 %, caps every method). Held at today's level by
+// OneTalker.ShareWithin10DegreesAtLeastToday.
 TEST(OneTalkerShare, DISABLED_AtLeast85PercentOfVoicedBlocksWithin10Degrees) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
     for (double rt : {0.1, 0.2}) {

@@ -63,6 +63,7 @@ const Scene& scene_for(Head head) {
 
 struct Measured {
   SceneScore paper, baseline;
+  SceneScore srp;  // the harmonic steered response (method harmonic_srp)
 };
 
 const Measured& measure(const Condition& c) {
@@ -76,32 +77,41 @@ const Measured& measure(const Condition& c) {
   if (keeping_files()) write_truth(scene, work_dir(kTag) / (tag + ".truth.txt"));
   const Localizer paper{"paper", crossed_head_model(c.head)};
   const Localizer gcc{"gcc_phat", crossed_head_model(c.head)};
-  const auto runs = run_sig_sound_all(
-      {{wav, tag + "-paper", paper.args()}, {wav, tag + "-gcc", gcc.args()}}, work_dir(kTag));
+  const Localizer srp{"harmonic_srp", crossed_head_model(c.head)};
+  const auto runs = run_sig_sound_all({{wav, tag + "-paper", paper.args()},
+                                       {wav, tag + "-gcc", gcc.args()},
+                                       {wav, tag + "-srp", srp.args()}},
+                                      work_dir(kTag));
   for (const auto& r : runs) {
     if (r.exit_code != 0) ADD_FAILURE() << "sig-sound failed on " << tag << ":\n" << r.err;
   }
-  Measured m{score(scene, runs[0].events), score(scene, runs[1].events)};
+  Measured m{score(scene, runs[0].events), score(scene, runs[1].events),
+             score(scene, runs[2].events)};
   std::printf(
-      "two talkers, %s, RT60 %.1f s\n  %-16s %s\n  %-16s %s\n  per pair (paper / "
-      "baseline, both reported):",
+      "two talkers, %s, RT60 %.1f s\n  %-20s %s\n  %-20s %s\n  %-20s %s\n  per pair (paper / "
+      "baseline / srp, both reported):",
       c.name().c_str(), kRt60S, paper.name().c_str(), m.paper.summary().c_str(), gcc.name().c_str(),
-      m.baseline.summary().c_str());
+      m.baseline.summary().c_str(), srp.name().c_str(), m.srp.summary().c_str());
   for (std::size_t i = 0; i < kPairsDeg.size(); ++i) {
     ScoreOptions only_pair;
     const double start = static_cast<double>(i) * (kPairS + kGapS);
     only_pair.include = [start](double t) { return t >= start && t < start + kPairS + kGapS; };
-    std::printf(" (%+.0f, %+.0f): %.0f %% / %.0f %%", kPairsDeg[i].first, kPairsDeg[i].second,
+    std::printf(" (%+.0f, %+.0f): %.0f %% / %.0f %% / %.0f %%", kPairsDeg[i].first,
+                kPairsDeg[i].second,
                 100.0 * score(scene, runs[0].events, only_pair).share_all_reported(),
-                100.0 * score(scene, runs[1].events, only_pair).share_all_reported());
+                100.0 * score(scene, runs[1].events, only_pair).share_all_reported(),
+                100.0 * score(scene, runs[2].events, only_pair).share_all_reported());
   }
-  std::printf("\n  per talker (paper: coverage, within +-10 deg, MAE; baseline: within):");
+  std::printf(
+      "\n  per talker (paper: coverage, within +-10 deg, MAE; baseline: within; srp: within, "
+      "MAE):");
   for (std::size_t k = 0; k < scene.spec.talkers.size(); ++k) {
     const auto& p = m.paper.talkers[k];
-    std::printf(" %s@%+.0f: %.0f %%, %.0f %%, %.1f; %.0f %%",
+    std::printf(" %s@%+.0f: %.0f %%, %.0f %%, %.1f; %.0f %%; %.0f %%, %.1f",
                 scene.spec.talkers[k].voice.substr(6, 3).c_str(),
                 scene.spec.talkers[k].room_azimuth_deg, 100 * p.coverage(), 100 * p.share_within(),
-                p.mae_deg(), 100 * m.baseline.talkers[k].share_within());
+                p.mae_deg(), 100 * m.baseline.talkers[k].share_within(),
+                100 * m.srp.talkers[k].share_within(), m.srp.talkers[k].mae_deg());
   }
   std::printf("\n");
   std::fflush(stdout);
@@ -139,6 +149,21 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
       << GetParam().name();
   for (std::size_t k = 0; k < m.paper.talkers.size(); ++k)
     EXPECT_GE(m.paper.talkers[k].share_within(), 0.10) << GetParam().name() << ", talker " << k;
+}
+
+// The harmonic steered response (method harmonic_srp, ours) on the same events, measured with the
+// pipeline of 2026-12-13 (harmonic_srp / paper / GCC-PHAT; MAE deg, both reported of 80 blocks):
+//   KEMAR scenes, sphere model:  SNR 20 dB MAE 6.6 / 12.2 / 3.6, both 21.2 / 10.0 / 12.5 %
+//                                SNR 10 dB MAE 5.6 / 10.2 / 3.9, both 10.0 /  2.5 / 10.0 %
+//   sphere scenes, KEMAR model:  SNR 20 dB MAE 4.8 /  8.1 / 3.2, both 20.0 / 17.5 / 10.0 %
+//                                SNR 10 dB MAE 6.7 /  9.5 / 3.1, both  8.8 /  6.2 /  7.5 %
+// It places the talkers better than Eq. (1)-(3) in every condition (same events, same rule: no
+// tolerance); the "both" shares differ by a few blocks only and are not asserted.
+TEST_P(TwoTalkers, HarmonicSrpErrsLessThanThePaperMethod) {
+  const Measured& m = measure(GetParam());
+  EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << GetParam().name();
+  EXPECT_GE(m.srp.share_all_reported(), GetParam().snr_db >= 20.0 ? 0.05 : 0.02)
+      << GetParam().name();
 }
 
 INSTANTIATE_TEST_SUITE_P(Crossed, TwoTalkers,

@@ -22,8 +22,10 @@ TEST(LocalizationConfig, SoundYamlHasThePapersNumbers) {
       << sound_yaml() << " (set SIGTRACK_SOURCE_DIR)";
   const auto doc = config::load_config_file(sound_yaml());
   const LocalizationConfig cfg = load_localization_config(doc.root().section("audition"));
-  EXPECT_EQ(cfg.method, LocalizationMethod::kPaper);
-  EXPECT_EQ(cfg.head.kind, HeadModelKind::kEpipolar);  // the papers' auditory epipolar geometry
+  // The shipped choice (config/sound.yaml says why): each group's harmonic steered response on
+  // the rigid sphere; the papers' Eq. (1)-(3) and epipolar geometry stay selectable.
+  EXPECT_EQ(cfg.method, LocalizationMethod::kHarmonicSrp);
+  EXPECT_EQ(cfg.head.kind, HeadModelKind::kSphere);
   EXPECT_EQ(cfg.azimuth.azimuths_deg().size(), 37U);   // every 5 deg in +-90
   EXPECT_EQ(cfg.azimuth.azimuths_deg().front(), -90.0);
   EXPECT_EQ(cfg.azimuth.azimuths_deg().back(), 90.0);
@@ -79,6 +81,29 @@ TEST(LocalizationConfig, ReadsEveryChoice) {
   EXPECT_EQ(cfg.head.sphere_source_distance_m, 1.5);
   EXPECT_EQ(cfg.head.sphere_frequency_step_hz, 5.0);
   EXPECT_EQ(cfg.max_frequency_hz(), 4000.0);
+}
+
+TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
+  const auto doc = config::load_config_string(
+      "audition:\n"
+      "  localization:\n"
+      "    method: harmonic_srp\n"
+      "    harmonic_srp: {min_hz: 100, max_hz: 3500, weighting: equal, coherence_exponent: 1,\n"
+      "                   evidence: peaks, comb_search_bins: 2, interaural_level: false}\n");
+  const LocalizationConfig cfg = load_localization_config(doc.root().section("audition"));
+  doc.check_all_keys_used();
+  EXPECT_EQ(cfg.method, LocalizationMethod::kHarmonicSrp);
+  EXPECT_EQ(cfg.harmonic_srp.min_hz, 100.0);
+  EXPECT_EQ(cfg.harmonic_srp.max_hz, 3500.0);
+  EXPECT_EQ(cfg.harmonic_srp.weighting, SrpWeighting::kEqual);
+  EXPECT_EQ(cfg.harmonic_srp.coherence_exponent, 1.0);
+  EXPECT_FALSE(cfg.harmonic_srp.comb);
+  EXPECT_EQ(cfg.harmonic_srp.comb_search_bins, 2);
+  EXPECT_FALSE(cfg.harmonic_srp.interaural_level);
+  EXPECT_EQ(cfg.max_frequency_hz(), 3500.0);  // the head model's tables must reach it
+  const auto bad = config::load_config_string(
+      "audition:\n  localization:\n    harmonic_srp: {min_hz: 3000, max_hz: 1000}\n");
+  EXPECT_THROW(load_localization_config(bad.root().section("audition")), config::ConfigError);
 }
 
 // Runs the loader and the unknown-key check on `yaml`; returns the error.

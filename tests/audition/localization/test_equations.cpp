@@ -282,6 +282,104 @@ TEST(GccPhat, HandComputedSteeredResponse) {
   EXPECT_EQ(r.n_best[2].azimuth_deg, -10.0);
 }
 
+// The harmonic steered response (method harmonic_srp), phase only, on hand-made harmonics.
+LocalizationConfig srp_phase_only(SrpWeighting weighting) {
+  LocalizationConfig cfg = three_hypotheses();
+  cfg.method = LocalizationMethod::kHarmonicSrp;
+  cfg.harmonic_srp.weighting = weighting;
+  cfg.harmonic_srp.interaural_level = false;
+  return cfg;
+}
+
+TEST(HarmonicSrp, InterauralCoherenceOfASum) {
+  // Two frames of equal power, phases 0 and pi/2: |1 + j| / sqrt(2 * 2) = sqrt(2) / 2.
+  EXPECT_NEAR(interaural_coherence(bin(200, std::numbers::pi / 4, std::sqrt(2.0), 2.0, 2.0)),
+              std::sqrt(2.0) / 2.0, 1e-15);
+  EXPECT_EQ(interaural_coherence(bin(200, 0.0, 1.0, 1.0, 1.0)), 1.0);
+  EXPECT_EQ(interaural_coherence(bin(200, 0.0, 1.0, 0.0, 1.0)), 0.0);  // no power: no evidence
+}
+
+TEST(HarmonicSrp, EqualWeightsIsThePhaseTransform) {
+  const HarmonicSrpLocalizer loc(srp_phase_only(SrpWeighting::kEqual),
+                                 std::make_shared<LinearStub>());
+  // As GccPhat.HandComputedSteeredResponse: two harmonics of phase 0.1 inside 90 Hz - 3 kHz, two
+  // outside (50 Hz, 5 kHz); the magnitudes do not matter.
+  const std::vector<InterauralBin> bins = {
+      bin(200, 0.1, 7.0, 49.0, 1.0), bin(400, 0.1, 0.01, 1e-4, 1.0), bin(50, 2.0), bin(5000, -2.0)};
+  int used = 0;
+  const auto s = loc.steered_response(bins, &used);
+  EXPECT_EQ(used, 2);
+  EXPECT_NEAR(s[0], std::cos(0.2), 1e-15);
+  EXPECT_NEAR(s[1], std::cos(0.1), 1e-15);
+  EXPECT_NEAR(s[2], 1.0, 1e-15);
+}
+
+TEST(HarmonicSrp, CoherenceWeightingTrustsTheSteadyHarmonic) {
+  // A steady harmonic (coherence 1) at +10 deg's phase 0.1 and a smeared one (coherence 0.2:
+  // |C| = 0.2 with P_L = P_R = 1) at -10 deg's phase -0.1. Weights 1^2 = 1 and 0.2^2 = 0.04:
+  // score(theta) = (cos(0.1 - 0.01 theta) + 0.04 cos(-0.1 - 0.01 theta)) / 1.04.
+  const HarmonicSrpLocalizer loc(srp_phase_only(SrpWeighting::kCoherence),
+                                 std::make_shared<LinearStub>());
+  const std::vector<InterauralBin> bins = {bin(300, 0.1), bin(600, -0.1, 0.2)};
+  const auto s = loc.steered_response(bins);
+  EXPECT_NEAR(s[2], (1.0 + 0.04 * std::cos(0.2)) / 1.04, 1e-15);
+  EXPECT_NEAR(s[0], (std::cos(0.2) + 0.04) / 1.04, 1e-15);
+  EXPECT_EQ(loc.localize(bins).n_best[0].azimuth_deg, 10.0);
+  // With equal weights 0 deg is best: cos(0.1) on both harmonics, above (1 + cos(0.2)) / 2.
+  const HarmonicSrpLocalizer equal(srp_phase_only(SrpWeighting::kEqual),
+                                   std::make_shared<LinearStub>());
+  EXPECT_EQ(equal.localize(bins).n_best[0].azimuth_deg, 0.0);
+}
+
+TEST(HarmonicSrp, InterauralLevelTellsTheSides) {
+  // A model whose phase cannot tell +-40 deg apart (|theta|) but whose level can: +6 dB on the
+  // left for theta > 0. A harmonic with the left ear 4 x (6.02 dB) louder and phase 0.4 matches
+  // +40 deg exactly: a = (2^(1/2) e^(j0.2), 2^(-1/2) e^(-j0.2)) is R's eigenvector, score 1.
+  class Lateral final : public InterauralModel {
+   public:
+    double ipd_rad(double az, double) const override { return 0.01 * std::abs(az); }
+    double iid_db(double az, double) const override {
+      return az > 0 ? 20.0 * std::log10(2.0) : az < 0 ? -20.0 * std::log10(2.0) : 0.0;
+    }
+    std::string describe() const override { return "lateral"; }
+  };
+  LocalizationConfig cfg;
+  cfg.azimuth = {-40.0, 40.0, 80.0};
+  cfg.method = LocalizationMethod::kHarmonicSrp;
+  const HarmonicSrpLocalizer loc(cfg, std::make_shared<Lateral>());
+  // R = [4 2e^(j0.4); 2e^(-j0.4) 1]: rank one, coherence 1.
+  const std::vector<InterauralBin> bins = {bin(1000, 0.4, 2.0, 4.0, 1.0)};
+  const auto s = loc.steered_response(bins);
+  EXPECT_NEAR(s[1], 1.0, 1e-12);
+  // -40 deg: rho = 1/2: a^H R a / (|a|^2 tr R) = (4/2 + 2 + 2 * 2) / (2.5 * 5) = 0.64 -> 0.28.
+  EXPECT_NEAR(s[0], 2.0 * 0.64 - 1.0, 1e-12);
+  const auto r = loc.localize(bins);
+  ASSERT_EQ(r.n_best.size(), 2U);
+  EXPECT_EQ(r.n_best[0].azimuth_deg, 40.0);
+  // Beliefs for association: in [0, 1], best first.
+  EXPECT_NEAR(r.n_best[0].belief, 1.0, 1e-12);
+  EXPECT_NEAR(r.n_best[1].belief, 0.28, 1e-12);
+}
+
+TEST(HarmonicSrp, BeliefsAreClampedToTheUnitInterval) {
+  // Phase 3 rad, far from every hypothesis: scores cos(3 - 0.01 theta) near -1, beliefs 0, still
+  // 3 ranked candidates.
+  const HarmonicSrpLocalizer loc(srp_phase_only(SrpWeighting::kEqual),
+                                 std::make_shared<LinearStub>());
+  const auto r = loc.localize(std::vector{bin(300, 3.0)});
+  ASSERT_EQ(r.n_best.size(), 3U);
+  for (const auto& d : r.n_best) {
+    EXPECT_GE(d.belief, 0.0);
+    EXPECT_LE(d.belief, 1.0);
+  }
+  EXPECT_EQ(r.n_best[0].azimuth_deg, 10.0);  // cos(2.9) is the largest of the three
+  EXPECT_EQ(make_localizer(srp_phase_only(SrpWeighting::kEqual), std::make_shared<LinearStub>())
+                ->localize(std::vector{bin(300, 0.1)})
+                .n_best[0]
+                .azimuth_deg,
+            10.0);
+}
+
 TEST(Accumulate, CrossSpectraAndPowersAdd) {
   InterauralBin sum;
   accumulate(sum, {100.0, {1.0, 0.0}, 1.0, 1.0, 1});

@@ -1,2 +1,4 @@
 sigtrack_add_test(test_motor_noise_canceller SOURCES test_motor_noise_canceller.cpp
   DEPS sigtrack::audition_pipeline LABELS unit)
+sigtrack_add_test(test_motor_gate SOURCES test_motor_gate.cpp
+  DEPS sigtrack::audition_pipeline LABELS unit)

@@ -12,9 +12,41 @@ namespace sigtrack::audition {
 
 // Which localizer scores the hypotheses.
 enum class LocalizationMethod {
-  kPaper,    // Eqs. (1)-(3) and Table 1: IPD distance, IID side, Dempster-Shafer
-  kGccPhat,  // ours: the well-known baseline, a steered response of the phase-transformed
-             // cross-spectrum with the same head model
+  kPaper,        // Eqs. (1)-(3) and Table 1: IPD distance, IID side, Dempster-Shafer
+  kGccPhat,      // ours: the well-known baseline, a steered response of the phase-transformed
+                 // cross-spectrum with the same head model
+  kHarmonicSrp,  // ours: a steered response of each harmonic group's own phase-transformed
+                 // cross-spectra (its harmonics only), weighted by interaural coherence
+};
+
+// How the harmonic steered response weights each harmonic.
+enum class SrpWeighting {
+  kCoherence,  // ours: |sum C| / sqrt(sum P_L sum P_R) over the track, low where reverberation
+               // (or another voice) smears the harmonic's interaural phase
+  kEqual,      // every harmonic alike (the plain phase transform)
+};
+
+// The harmonic steered response (method harmonic_srp).
+struct HarmonicSrpConfig {
+  double min_hz = 90.0;    // ours: the paper's peak band, as for GCC-PHAT
+  double max_hz = 3000.0;  // the cosine needs no unwrapping: harmonics above 1.5 kHz count too
+  SrpWeighting weighting = SrpWeighting::kCoherence;
+  // The weight is coherence^exponent: 1 = proportional; larger trusts the clean harmonics more.
+  double coherence_exponent = 2.0;
+  // The evidence: comb = the STFT bins at every multiple of the group's F0 in the band (the
+  // strongest within +-comb_search_bins of n F0, for the F0's error at high n), summed over the
+  // F0 track; peaks = only the harmonics the peak picker found (HarmonicEvidence).
+  bool comb = true;
+  int comb_search_bins = 1;
+  // Steer the head model's interaural level as well as its phase (the two-ear steering vector
+  // a = (10^(IID/40) e^(j IPD/2), 10^(-IID/40) e^(-j IPD/2)) against each harmonic's 2 x 2
+  // spectral matrix), or the phase only (the phase transform).
+  bool interaural_level = true;
+  // Precedence (comb evidence): each frame's harmonic counts with weight
+  // max(onset_floor, 1 - P(onset_lookback_ms ago) / P(now)) at its bin: a rising harmonic
+  // carries the direct sound, a steady or decaying one mostly the room's. onset_floor 1 = off.
+  double onset_lookback_ms = 90.0;
+  double onset_floor = 1.0;
 };
 
 // Where the predicted interaural phase (and level) of each hypothesis comes from.
@@ -84,6 +116,7 @@ struct LocalizationConfig {
   IpdWeighting ipd_weighting = IpdWeighting::kEqual;
   double gcc_phat_min_hz = 90.0;  // ours: the band the paper's peaks come from
   double gcc_phat_max_hz = 3000.0;
+  HarmonicSrpConfig harmonic_srp;
   HeadModelConfig head;
 
   // The highest frequency any part of the localizer asks a head model about.

@@ -131,6 +131,37 @@ class GccPhatLocalizer final : public Localizer {
   std::vector<double> azimuths_;
 };
 
+// The harmonic steered response (ours, method harmonic_srp): per harmonic group, each harmonic's
+// cross-spectrum C_h summed over the group's F0 track, phase-transformed and steered against the
+// head model's interaural phase:
+//   score(theta) = sum_h w_h cos(arg C_h - IPD_model(theta, f_h)) / sum_h w_h,
+// over the harmonics with min_hz <= f_h <= max_hz, in [-1, 1]. w_h = gamma_h^k with the
+// interaural coherence gamma_h = |C_h| / sqrt(P_L,h P_R,h) of the summed frames: the direct
+// sound keeps the interaural phase steady from frame to frame (gamma near 1), reverberation and
+// a second voice make it wander (gamma falls), so the harmonics the direct sound dominates
+// count most; no 1/f weight (Eq. (1)'s favours the low harmonics, which tell directions apart
+// least). The cosine needs no unwrapping, so the harmonics above the IPD limit count as well.
+// The n-best list carries max(0, score) as its reliability.
+class HarmonicSrpLocalizer final : public Localizer {
+ public:
+  HarmonicSrpLocalizer(const LocalizationConfig& config,
+                       std::shared_ptr<const InterauralModel> model);
+  std::vector<double> steered_response(std::span<const InterauralBin> bins,
+                                       int* used = nullptr) const;
+  LocalizationResult localize(std::span<const InterauralBin> bins) const override;
+  using Localizer::localize;
+  const std::vector<double>& azimuths_deg() const override { return azimuths_; }
+
+ private:
+  LocalizationConfig config_;
+  std::shared_ptr<const InterauralModel> model_;
+  std::vector<double> azimuths_;
+};
+
+// The interaural coherence |C| / sqrt(P_L P_R) of a bin summed over frames, in [0, 1]; 0 without
+// power.
+double interaural_coherence(const InterauralBin& bin);
+
 // The localizer config.method names, on `model` (make_interaural_model(config) if null).
 std::unique_ptr<Localizer> make_localizer(const LocalizationConfig& config,
                                           std::shared_ptr<const InterauralModel> model = nullptr);

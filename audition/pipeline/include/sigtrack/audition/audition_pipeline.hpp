@@ -25,6 +25,10 @@ namespace sigtrack::audition {
 struct MotorNoiseConfig {
   // Above this |body yaw rate| the motor counts as running (its noise is then in the mics).
   double moving_above_deg_s = 1.0;
+  // A motor that reports its drive (sig-motor: mode idle, tracking, holding or error) runs while
+  // |pwm_duty| is above this, whatever its velocity reads (a potentiometer's derivative is noisy
+  // at rest); a replayed body yaw (mode replay or unspecified) has only its velocity.
+  double driven_above_pwm_duty = 0.05;
   // A motor state older than this no longer says whether the body moves.
   double state_timeout_ms = 500.0;
   // 4 channels: NLMS cancellation with the inner microphones as references.
@@ -49,7 +53,7 @@ AuditionConfig load_audition_config(const config::Section& audition, double cycl
 
 struct AuditionStats {
   std::uint64_t frames = 0;
-  std::uint64_t groups = 0;          // harmonic groups found
+  std::uint64_t groups = 0;           // harmonic groups found
   std::uint64_t rejected_groups = 0;  // not voiced speech (gate)
   std::uint64_t events = 0;
   std::uint64_t motor_frames = 0;  // frames captured while the body turned
@@ -64,8 +68,13 @@ class AuditionPipeline {
   AuditionPipeline(const AuditionPipeline&) = delete;
   AuditionPipeline& operator=(const AuditionPipeline&) = delete;
 
-  // The body's yaw rate at a capture time (from a motor state event).
+  // The body's yaw rate at a capture time: the motor runs above moving_above_deg_s.
   void on_motor_state(clock::Nanos capture_time_ns, double velocity_deg_s);
+  // A motor state event (header.capture_time_ns in the audio's time base): its drive (pwm_duty)
+  // when its mode says the motor reports one, else its velocity, says whether the motor runs.
+  void on_motor_state(const v1::MotorState& state);
+  // Whether the motor runs at a capture time, from the states given so far.
+  bool motor_running_at(clock::Nanos capture_time_ns) const;
 
   // Feeds a block; appends the events of every cycle the block completed. Events carry
   // header.capture_time_ns = local_capture_time_ns = their frame's capture time (the source's
