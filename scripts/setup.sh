@@ -30,6 +30,7 @@ PACKAGES=(
   # sig-launch (launch/): systemd-analyze verify for the unit templates; sshd and ip(8) for the
   # launcher test across network namespaces (tests/launch/)
   systemd openssh-server iproute2
+  nftables  # tests/faults/: packet loss (numgen) and redirection through the delay relay
 )
 
 missing=()
