@@ -104,17 +104,27 @@ TruthFrame truth_at(const Scene& scene, double t_s, double body_yaw_deg) {
   return frame;
 }
 
-std::vector<TruthFrame> compute_truth(const Scene& scene, double step_s) {
-  if (!(step_s > 0.0)) throw std::invalid_argument("compute_truth: step must be positive");
+namespace {
+// Frames at 0, step, 2 step, ... up to the scene's duration, the body yaw from `yaw_at`.
+template <class YawAt>
+std::vector<TruthFrame> truth_frames(const Scene& scene, double step_s, const char* caller,
+                                     YawAt yaw_at) {
+  if (!(step_s > 0.0)) throw std::invalid_argument(std::string(caller) + ": step must be positive");
   std::vector<TruthFrame> frames;
   // Times from an integer count, so 2000 steps of 10 ms do not drift.
   const auto n = static_cast<long>(std::floor(scene.duration_s / step_s + 1e-9));
   frames.reserve(static_cast<std::size_t>(n + 1));
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * step_s;
-    frames.push_back(truth_at(scene, t, body_yaw_at(scene, t)));
+    frames.push_back(truth_at(scene, t, yaw_at(t)));
   }
   return frames;
+}
+}  // namespace
+
+std::vector<TruthFrame> compute_truth(const Scene& scene, double step_s) {
+  return truth_frames(scene, step_s, "compute_truth",
+                      [&](double t) { return body_yaw_at(scene, t); });
 }
 
 double interpolate_yaw_deg(const std::vector<YawSample>& yaw, double t_s) {
@@ -132,20 +142,13 @@ double interpolate_yaw_deg(const std::vector<YawSample>& yaw, double t_s) {
 
 std::vector<TruthFrame> compute_truth_for_yaw(const Scene& scene, const std::vector<YawSample>& yaw,
                                               double step_s) {
-  if (!(step_s > 0.0)) throw std::invalid_argument("compute_truth_for_yaw: step must be positive");
   if (yaw.empty()) throw std::invalid_argument("compute_truth_for_yaw: no yaw samples");
   for (std::size_t i = 1; i < yaw.size(); ++i)
     if (yaw[i].t_s < yaw[i - 1].t_s)
       throw std::invalid_argument("compute_truth_for_yaw: yaw samples out of time order at " +
                                   std::to_string(yaw[i].t_s) + " s");
-  std::vector<TruthFrame> frames;
-  const auto n = static_cast<long>(std::floor(scene.duration_s / step_s + 1e-9));
-  frames.reserve(static_cast<std::size_t>(n + 1));
-  for (long k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) * step_s;
-    frames.push_back(truth_at(scene, t, interpolate_yaw_deg(yaw, t)));
-  }
-  return frames;
+  return truth_frames(scene, step_s, "compute_truth_for_yaw",
+                      [&](double t) { return interpolate_yaw_deg(yaw, t); });
 }
 
 namespace {

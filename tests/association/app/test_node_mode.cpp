@@ -11,9 +11,7 @@
 
 #include "../../support/child_process.hpp"
 #include "../../support/temp_dir.hpp"
-#include "sigtrack/config/deployment.hpp"
-#include "sigtrack/node/node_main.hpp"
-#include "sigtrack/node/node_runtime.hpp"
+#include "../../support/test_node.hpp"
 
 namespace sigtrack {
 namespace {
@@ -22,15 +20,6 @@ namespace fs = std::filesystem;
 using sigtrack::testing::ChildProcess;
 using sigtrack::testing::TempDir;
 using namespace std::chrono_literals;
-
-std::unique_ptr<node::NodeRuntime> runtime(const std::string& name, const fs::path& deployment) {
-  node::RuntimeSettings rs;
-  rs.node_name = name;
-  rs.deployment = config::load_deployment_file(deployment);
-  rs.key = config::load_shared_key(rs.deployment.auth);
-  rs.logger = node::make_node_logger(name, "warn");
-  return std::make_unique<node::NodeRuntime>(std::move(rs));
-}
 
 v1::SoundEvent sound_event(std::int64_t capture_ns) {
   v1::SoundEvent e;
@@ -58,9 +47,9 @@ TEST(SigAssociationNode, PublishesWorldFrameStreamsAndCountsLateEvents) {
                     ", subscribes: []}\n  motor: {host: 127.0.0.1, port: " + port() +
                     ", subscribes: []}\n  viewer: {host: 127.0.0.1, port: " + port() +
                     ", subscribes: [association]}\n");
-  auto sound = runtime("sound", deployment);
-  auto motor = runtime("motor", deployment);
-  auto viewer = runtime("viewer", deployment);
+  auto sound = sigtrack::testing::test_node("sound", deployment);
+  auto motor = sigtrack::testing::test_node("motor", deployment);
+  auto viewer = sigtrack::testing::test_node("viewer", deployment);
   sound->publisher();  // listen before sig-association connects
   motor->publisher();
   std::mutex mu;

@@ -9,9 +9,7 @@
 
 #include "../../support/child_process.hpp"
 #include "../../support/temp_dir.hpp"
-#include "sigtrack/config/deployment.hpp"
-#include "sigtrack/node/node_main.hpp"
-#include "sigtrack/node/node_runtime.hpp"
+#include "../../support/test_node.hpp"
 
 namespace sigtrack {
 namespace {
@@ -20,15 +18,6 @@ namespace fs = std::filesystem;
 using sigtrack::testing::ChildProcess;
 using sigtrack::testing::TempDir;
 using namespace std::chrono_literals;
-
-std::unique_ptr<node::NodeRuntime> runtime(const std::string& name, const fs::path& deployment) {
-  node::RuntimeSettings rs;
-  rs.node_name = name;
-  rs.deployment = config::load_deployment_file(deployment);
-  rs.key = config::load_shared_key(rs.deployment.auth);
-  rs.logger = node::make_node_logger(name, "warn");
-  return std::make_unique<node::NodeRuntime>(std::move(rs));
-}
 
 TEST(SigAttentionNode, AnswersSnapshotsWithMotorCommands) {
   TempDir dir("attention-node");
@@ -41,8 +30,8 @@ TEST(SigAttentionNode, AnswersSnapshotsWithMotorCommands) {
           ", subscribes: [association, motor]}\n  association: {host: 127.0.0.1, port: " + port() +
           ", subscribes: []}\n  motor: {host: 127.0.0.1, port: " + port() +
           ", subscribes: [attention]}\n");
-  auto association = runtime("association", deployment);
-  auto motor = runtime("motor", deployment);
+  auto association = sigtrack::testing::test_node("association", deployment);
+  auto motor = sigtrack::testing::test_node("motor", deployment);
   association->publisher();  // listen before sig-attention connects
   motor->publisher();
   std::mutex mu;
