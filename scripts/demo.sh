@@ -15,7 +15,8 @@
 # SIGTRACK_DEMO_DEPLOYMENT (default config/deployment.yaml), SIGTRACK_DEMO_BIN (use the
 # executables of this folder and build nothing), SIGTRACK_DEMO_SKIP_SETUP=1 (no apt step),
 # SIGTRACK_DEMO_DELAY_MS (association's processing delay, default 400), SIGTRACK_DEMO_LEAD_S,
-# SIGTRACK_DEMO_STEREO_FPS, SIGTRACK_CACHE_DIR (default out/cache).
+# SIGTRACK_DEMO_STEREO_FPS, SIGTRACK_CACHE_DIR (default out/cache), SIGTRACK_DEMO_OUT (default
+# out/demo).
 # Output: out/demo/ (viewer video + PNGs, run.siglog + run.jsonl, logs/, report.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -55,7 +56,7 @@ for t in "${targets[@]}"; do
   printf '  %-16s %s\n' "$t" "$("$bin/$t" --help 2>&1 | head -n 1 | cut -c1-100)"
 done
 
-out=out/demo
+out=${SIGTRACK_DEMO_OUT:-out/demo}
 rm -rf "$out"
 mkdir -p "$out/logs" "$out/png"
 

@@ -9,7 +9,8 @@
 #   media/stereo-left.mkv, stereo-right.mkv (+ .time.yaml)   the stereo pairs sig-stereo read
 #   run.siglog, run.jsonl               the event log of every topic (sig-bag), motor states included
 #   manifest.yaml                       what is where, the start time, the databases used
-#   truth.jsonl, score-streams.txt      (simulated scenes) the scene's truth and the live run's scores
+#   truth.jsonl, score-streams.txt      (simulated scenes) the scene's truth for the body yaw of the
+#                                       run (sig-scene truth) and the live run's scores
 #   logs/                               every node's log
 #
 # The sensor nodes record with `--record-dir` (sources/recorder.hpp): what they actually read,
@@ -116,8 +117,6 @@ fi
 face_db=$(realpath "$face_db")
 speaker_db=$(realpath "$speaker_db")
 if [ "$live" -eq 0 ]; then
-  prepare_truth "$scene"
-  cp "$truth_dir/truth.jsonl" "$out/truth.jsonl"
   duration_s=$(sed -n 's/^duration_s: *\([0-9.]*\).*/\1/p' "$scene")
   [ -n "$duration_s" ] || die "$scene: no duration_s"
 fi
@@ -205,6 +204,12 @@ echo "record: all nodes stopped"
 # ---------------------------------------------------------------- manifest and scores
 "$bin/sig-bag" convert "$out/run.siglog" "$out/run.jsonl" >"$out/logs/convert.log" 2>&1 ||
   die "sig-bag convert failed: $out/logs/convert.log"
+if [ "$live" -eq 0 ]; then
+  # The scene's truth seen from the body as it turned in this run (its recorded motor states).
+  "$bin/sig-scene" truth "$scene" --motor-log "$out/run.siglog" --start-time-ns "$start_ns" \
+    --out "$out/truth.jsonl" >"$out/logs/truth.log" 2>&1 ||
+    die "sig-scene truth failed: $out/logs/truth.log"
+fi
 stereo_files=""
 if [ "$with_stereo" -eq 1 ]; then
   stereo_files="\"media/stereo-left.mkv\", \"media/stereo-right.mkv\""

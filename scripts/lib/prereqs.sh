@@ -1,7 +1,7 @@
 # Shared by scripts/demo.sh, scripts/record.sh and scripts/replay.sh (sourced): the face and
-# speaker databases and a scene's truth, cached in out/cache/ (SIGTRACK_CACHE_DIR), so the demo,
+# speaker databases, cached in out/cache/ (SIGTRACK_CACHE_DIR), so the demo,
 # record and replay share one copy. The caller sets bin, SIGTRACK_CONFIG_DIR,
-# SIG_DATA_DIR and defines die(). Sets: faces, speakers (and truth_dir with prepare_truth).
+# SIG_DATA_DIR and defines die(). Sets: faces, speakers.
 
 cache=${SIGTRACK_CACHE_DIR:-$root/out/cache}
 mkdir -p "$cache"
@@ -52,15 +52,5 @@ prepare_databases() {
       rm -f "$speakers"
       die "speaker database failed: $cache/speaker-enroll.log"
     }
-  fi
-}
-
-prepare_truth() {  # prepare_truth SCENE: sets truth_dir (holding truth.jsonl)
-  local scene=$1
-  truth_dir=$cache/truth-$(basename "$scene" .yaml)
-  if stale "$truth_dir/truth.jsonl" "$bin/sig-scene" "$scene"; then
-    rm -rf "$truth_dir"
-    "$bin/sig-scene" render "$scene" --out "$truth_dir" --skip-video >"$cache/truth.log" 2>&1 ||
-      die "sig-scene render failed: $cache/truth.log"
   fi
 }

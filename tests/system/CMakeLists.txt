@@ -17,3 +17,12 @@ foreach(t sig-sound sig-face sig-speaker sig-stereo sig-association sig-attentio
     add_dependencies(test_system_record_replay ${t})
   endif()
 endforeach()
+
+sigtrack_add_system_test(test_system_paper2_scenario SOURCES e2e/test_paper2_scenario.cpp
+  DEPS Boost::boost nlohmann_json::nlohmann_json LABELS "e2e;long" TIMEOUT 420)
+foreach(t sig-sound sig-face sig-speaker sig-stereo sig-association sig-attention sig-motor
+    sig-viewer sig-bag sig-scene sig-score)
+  if(TARGET ${t})
+    add_dependencies(test_system_paper2_scenario ${t})
+  endif()
+endforeach()

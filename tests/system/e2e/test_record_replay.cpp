@@ -20,64 +20,17 @@
 #include <string>
 
 #include "child_process.hpp"
+#include "system_scripts.hpp"
 #include "temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using sigtrack::testing::ChildProcess;
+using sigtrack::testing::private_deployment;
 using sigtrack::testing::read_file;
-
-// The executables: $SIGTRACK_SYSTEM_BIN (a folder holding all eight nodes and the tools, e.g. a
-// complete build's bin/) or this build's bin/.
-fs::path system_bin() {
-  const char* d = std::getenv("SIGTRACK_SYSTEM_BIN");
-  return d != nullptr ? fs::path(d) : sigtrack::testing::bin_dir();
-}
-
-fs::path source_dir() {
-  const char* d = std::getenv("SIGTRACK_SOURCE_DIR");
-  return d != nullptr ? fs::path(d) : fs::path(".");
-}
-
-// config/deployment.yaml with every port replaced by a free one and the key file made absolute.
-fs::path private_deployment(const fs::path& dir) {
-  const auto config = source_dir() / "config";
-  std::string text = read_file(config / "deployment.yaml");
-  std::string out;
-  const std::regex port(R"(port:\s*\d+)");
-  auto it = std::sregex_iterator(text.begin(), text.end(), port);
-  std::size_t last = 0;
-  for (; it != std::sregex_iterator(); ++it) {
-    out += text.substr(last, static_cast<std::size_t>(it->position()) - last);
-    out += "port: " + std::to_string(sigtrack::testing::free_port());
-    last = static_cast<std::size_t>(it->position() + it->length());
-  }
-  out += text.substr(last);
-  out = std::regex_replace(out, std::regex(R"(key_file:\s*(\S+))"),
-                           "key_file: " + (config / "$1").string());
-  const auto path = dir / "deployment.yaml";
-  std::ofstream(path) << out;
-  return path;
-}
-
-int run_script(const std::string& script, std::vector<std::string> args, const fs::path& dir,
-               const std::string& tag, std::chrono::seconds timeout) {
-  args.insert(args.begin(), (source_dir() / "scripts" / script).string());
-  ChildProcess p("/bin/bash", args, dir, tag);
-  const auto rc = p.wait(timeout);
-  if (!rc) {
-    p.signal(SIGTERM);  // the scripts stop their nodes on TERM
-    p.wait(std::chrono::seconds(20));
-  }
-  if (!rc || *rc != 0) {
-    ADD_FAILURE() << script << " " << (rc ? "exited with " + std::to_string(*rc) : "timed out")
-                  << "\n--- stdout\n"
-                  << p.out() << "\n--- stderr\n"
-                  << p.err();
-  }
-  return rc.value_or(-1);
-}
+using sigtrack::testing::run_script;
+using sigtrack::testing::source_dir;
+using sigtrack::testing::system_bin;
 
 double get(const nlohmann::json& j, const std::string& pointer) {
   const auto& v = j.at(nlohmann::json::json_pointer(pointer));
