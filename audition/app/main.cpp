@@ -17,6 +17,7 @@
 
 #include "sigtrack/audition/audition_pipeline.hpp"
 #include "sigtrack/eventlog/event_log.hpp"
+#include "sigtrack/eventlog/motor_log.hpp"
 #include "sigtrack/node/node_main.hpp"
 #include "sigtrack/sim/live_sources.hpp"
 #include "sigtrack/sources/audio_source.hpp"
@@ -40,22 +41,6 @@ struct Options {
   // --record-dir: record what the source reads (sources/recorder.hpp)
   std::string record_dir;
 };
-
-// The motor log's states, in capture-time order.
-std::vector<v1::MotorState> read_motor_log(const std::string& path) {
-  auto reader = eventlog::open_log_reader(path);
-  std::vector<v1::MotorState> states;
-  while (auto rec = reader->next()) {
-    if (rec->type != v1::MOTOR_STATE) continue;
-    auto msg = eventlog::parse_event(*rec);
-    states.push_back(static_cast<const v1::MotorState&>(*msg));
-  }
-  if (reader->error()) throw std::runtime_error("--motor-log: " + reader->error()->message());
-  std::stable_sort(states.begin(), states.end(), [](const auto& a, const auto& b) {
-    return a.header().capture_time_ns() < b.header().capture_time_ns();
-  });
-  return states;
-}
 
 void write_separated(const fs::path& dir, const audition::AuditionPipeline::SeparatedTrack& t,
                      int sample_rate_hz) {
@@ -128,7 +113,7 @@ int run(node::NodeContext& ctx, const Options& o) {
 
   std::vector<v1::MotorState> motor_log;
   if (!o.motor_log.empty()) {
-    motor_log = read_motor_log(o.motor_log);
+    motor_log = eventlog::read_motor_states(o.motor_log, "--motor-log: ");
     ctx.log().info("motor log {}: {} motor states", o.motor_log, motor_log.size());
   }
 

@@ -4,17 +4,14 @@
 
 #include <algorithm>
 
-#include "sigtrack/eventlog/event_log.hpp"
+#include "sigtrack/eventlog/motor_log.hpp"
 
 namespace sigtrack::motor {
 
 ReplayBackend::ReplayBackend(const ReplayConfig& config, clock::Nanos start_ns)
     : path_(config.log.string()), start_ns_(start_ns) {
-  auto reader = eventlog::open_log_reader(path_);
-  while (auto rec = reader->next()) {
-    if (rec->type != v1::MOTOR_STATE) continue;
-    const auto msg = eventlog::parse_event(*rec);
-    const auto& m = static_cast<const v1::MotorState&>(*msg);
+  // In capture-time order: the replay plays them at their recorded pace.
+  for (const auto& m : eventlog::read_motor_states(path_, "motor replay: ")) {
     if (!config.node.empty() && m.header().node() != config.node) continue;
     if (m.mode() == v1::MOTOR_ERROR) continue;  // no believable yaw in it
     ReplaySample s;
@@ -25,13 +22,9 @@ ReplayBackend::ReplayBackend(const ReplayConfig& config, clock::Nanos start_ns)
     s.target_yaw_deg = m.target_yaw_deg();
     samples_.push_back(s);
   }
-  if (reader->error()) throw std::runtime_error("motor replay: " + reader->error()->message());
   if (samples_.empty())
     throw std::runtime_error("motor replay: " + path_ + " holds no motor state" +
                              (config.node.empty() ? "" : " of node '" + config.node + "'"));
-  std::stable_sort(samples_.begin(), samples_.end(), [](const auto& a, const auto& b) {
-    return a.recorded_time_ns < b.recorded_time_ns;
-  });
 }
 
 std::string ReplayBackend::describe() const {

@@ -22,13 +22,13 @@
 // that "in view" and "face visible" follow the body as it really turned, not the scene's script.
 #include <sndfile.h>
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include "sigtrack/eventlog/event_log.hpp"
+#include "sigtrack/eventlog/motor_log.hpp"
 #include "sigtrack/node/node_main.hpp"
 #include "sigtrack/sim/events.hpp"
 #include "sigtrack/sim/scene.hpp"
@@ -138,21 +138,11 @@ int run_render(node::NodeContext& ctx, const Options& o) {
 
 // The body yaw of every motor state in a log, in scene time, time-ordered.
 std::vector<sim::YawSample> read_yaw_samples(const std::string& path, std::int64_t start_ns) {
-  auto reader = eventlog::open_log_reader(path);
   std::vector<sim::YawSample> yaw;
-  while (auto record = reader->next()) {
-    if (record->type != v1::MOTOR_STATE) continue;
-    v1::MotorState m;
-    if (!m.ParseFromString(record->payload))
-      throw std::runtime_error(path + ": record " + std::to_string(reader->records_read()) +
-                               " is not a motor state");
+  for (const auto& m : eventlog::read_motor_states(path))
     yaw.push_back(
         {static_cast<double>(m.header().capture_time_ns() - start_ns) * 1e-9, m.body_yaw_deg()});
-  }
-  if (reader->error()) throw std::runtime_error(reader->error()->message());
   if (yaw.empty()) throw std::runtime_error(path + ": no motor states (body yaw) in the log");
-  std::stable_sort(yaw.begin(), yaw.end(),
-                   [](const sim::YawSample& a, const sim::YawSample& b) { return a.t_s < b.t_s; });
   return yaw;
 }
 
