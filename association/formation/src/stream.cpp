@@ -41,6 +41,12 @@ double mirrored_body_azimuth_deg(double theta_deg) {
   return (theta_deg >= 0.0 ? 180.0 : -180.0) - theta_deg;
 }
 
+// The world azimuth of a sound heard at body azimuth θ with the body at `yaw`: θ in front, or its
+// mirror behind (not wrapped).
+double candidate_world_deg(double theta_deg, double yaw_deg, bool behind) {
+  return yaw_deg + (behind ? mirrored_body_azimuth_deg(theta_deg) : theta_deg);
+}
+
 bool is_behind(double body_azimuth_deg) {
   return std::abs(wrap_azimuth_deg(body_azimuth_deg)) > 90.0;
 }
@@ -111,9 +117,10 @@ void Stream::add(const Observation& o) {
 double Stream::world_azimuth_for(const Observation& o) const {
   if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located())
     return o.azimuth_deg;
-  const double front = wrap_azimuth_deg(o.body_yaw_deg + o.body_azimuth_deg);
+  const double front =
+      wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, false));
   const double back =
-      wrap_azimuth_deg(o.body_yaw_deg + mirrored_body_azimuth_deg(o.body_azimuth_deg));
+      wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, true));
   if (points_.empty()) return behind_ ? back : front;
   const double predicted = position_at(o.time_ns).azimuth_deg;
   return azimuth_distance_deg(back, predicted) < azimuth_distance_deg(front, predicted) ? back
@@ -166,8 +173,8 @@ void Stream::resolve_front_back() {
   back.reserve(sides_.size());
   for (const auto& p : sides_) {
     t_s.push_back(static_cast<double>(p.t_ns - sides_.back().t_ns) * 1e-9);
-    const double f = p.body_yaw_deg + p.body_azimuth_deg;
-    const double b = p.body_yaw_deg + mirrored_body_azimuth_deg(p.body_azimuth_deg);
+    const double f = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false);
+    const double b = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true);
     // Unwrapped against the previous point of the same track.
     front.push_back(front.empty() ? f : front.back() + wrap_azimuth_deg(f - front.back()));
     back.push_back(back.empty() ? b : back.back() + wrap_azimuth_deg(b - back.back()));
@@ -192,8 +199,7 @@ void Stream::move_to_side(bool behind) {
   // Re-place the kept points on the other candidate and fit the line again.
   for (std::size_t i = 0; i < points_.size(); ++i) {
     auto& p = points_[i];
-    const double body = behind ? mirrored_body_azimuth_deg(p.body_azimuth_deg) : p.body_azimuth_deg;
-    double az = wrap_azimuth_deg(p.body_yaw_deg + body);
+    double az = wrap_azimuth_deg(candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, behind));
     if (i > 0) az = points_[i - 1].azimuth_deg + wrap_azimuth_deg(az - points_[i - 1].azimuth_deg);
     p.azimuth_deg = az;
   }
@@ -246,9 +252,7 @@ void Stream::refit() {
     double so = 0, sto = 0, prev = 0;
     bool first = true;
     for (const auto& p : points_) {
-      const double body =
-          behind_ ? p.body_azimuth_deg : mirrored_body_azimuth_deg(p.body_azimuth_deg);
-      double az = p.body_yaw_deg + body;
+      double az = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, !behind_);
       if (!first) az = prev + wrap_azimuth_deg(az - prev);
       first = false;
       prev = az;
@@ -289,15 +293,19 @@ Position Stream::other_side_position_at(Nanos t_ns) const {
 }
 
 double Stream::sound_azimuth_mismatch_deg(const Observation& o) const {
-  const double here =
-      azimuth_distance_deg(position_at(o.time_ns).azimuth_deg, world_azimuth_for(o));
-  if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located()) return here;
-  const Position other = other_side_position_at(o.time_ns);
-  if (!other.located()) return here;
-  const double front = o.body_yaw_deg + o.body_azimuth_deg;
-  const double back = o.body_yaw_deg + mirrored_body_azimuth_deg(o.body_azimuth_deg);
-  return std::min({here, azimuth_distance_deg(other.azimuth_deg, front),
-                   azimuth_distance_deg(other.azimuth_deg, back)});
+  const double predicted = position_at(o.time_ns).azimuth_deg;
+  if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located() ||
+      points_.empty())
+    return azimuth_distance_deg(predicted, world_azimuth_for(o));
+  const double front = candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, false);
+  const double back = candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, true);
+  // Here: the nearer candidate (as world_azimuth_for picks it); there: either on the other line.
+  double d =
+      std::min(azimuth_distance_deg(predicted, front), azimuth_distance_deg(predicted, back));
+  if (const Position other = other_side_position_at(o.time_ns); other.located())
+    d = std::min({d, azimuth_distance_deg(other.azimuth_deg, front),
+                  azimuth_distance_deg(other.azimuth_deg, back)});
+  return d;
 }
 
 void Stream::vote(const std::vector<Label>& labels, Nanos t_ns) {
