@@ -7,9 +7,12 @@
 #   sig-viewer      (headless: video + PNGs)
 #   sig-sound, sig-face, sig-speaker, sig-stereo on `--input sim:SCENE`: the live simulator renders
 #     the scene as it goes with the body yaw from sig-motor's states, all from one --start-time-ns
-# for the scene's 20 s, stops everything, and writes a report (tracking scores against the truth
-# seen from the body as it turned, the focus-of-attention timeline, end-to-end latency) into
-# out/demo/report.md and prints it.
+# for the scene's length (20 s), stops everything, and writes a report (tracking scores against
+# the truth seen from the body as it turned, the focus-of-attention timeline, end-to-end latency)
+# into out/demo/report.md and prints it.
+#
+#   scripts/demo.sh [--scene SCENE.yaml]    another bundled scene (config/scenes/) or your own:
+#                                           its people are enrolled on the material it never uses
 #
 # Environment: SIGTRACK_BUILD_DIR (default build), SIGTRACK_DEMO_SCENE (default the paper-2 scene),
 # SIGTRACK_DEMO_DEPLOYMENT (default config/deployment.yaml), SIGTRACK_DEMO_BIN (use the
@@ -19,12 +22,24 @@
 # out/demo).
 # Output: out/demo/ (viewer video + PNGs, run.siglog + run.jsonl, logs/, report.md).
 set -euo pipefail
+scene_arg=${SIGTRACK_DEMO_SCENE:-}
+while [ $# -gt 0 ]; do
+  case $1 in
+    --scene)
+      [ $# -ge 2 ] || { echo "demo: --scene needs a scene file" >&2; exit 2; }
+      scene_arg=$(realpath "$2")  # relative to the caller's folder, before the cd below
+      shift 2 ;;
+    -h | --help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
+    *) echo "demo: unknown argument '$1' (try --help)" >&2; exit 2 ;;
+  esac
+done
 cd "$(dirname "$0")/.."
 root=$(pwd)
 t_begin=$(date +%s.%N)
 
 build=${SIGTRACK_BUILD_DIR:-build}
-scene=$(realpath "${SIGTRACK_DEMO_SCENE:-config/scenes/paper2-two-speakers.yaml}")
+scene=$(realpath "${scene_arg:-config/scenes/paper2-two-speakers.yaml}")
+[ -f "$scene" ] || { echo "demo: no scene file $scene" >&2; exit 2; }
 deployment=$(realpath "${SIGTRACK_DEMO_DEPLOYMENT:-config/deployment.yaml}")
 export SIGTRACK_CONFIG_DIR=${SIGTRACK_CONFIG_DIR:-$root/config}
 if [ -z "${SIG_DATA_DIR:-}" ] && [ -d ../shared ]; then
@@ -65,13 +80,12 @@ mkdir -p "$out/logs" "$out/png"
 source "$root/scripts/lib/prereqs.sh"
 echo
 echo "== prerequisites (cached in $cache/)"
-# Faces: images 1..5 of ORL s5 (mr_a) and s12 (mr_b) are for enrolment; the scene shows 6..10.
-# Voices: the background model on the voices nobody in the scene has (June, IvrvoiceRU, Menardi);
-# mr_a and mr_b enrolled on the first 5 minutes of Carlo's and Allison's files (the scene only uses
-# files that start after 300 s). Kept while their parameter file is unchanged.
-prepare_databases
-echo "  face database $faces: mr_a = ORL s5 1..5, mr_b = ORL s12 1..5"
-echo "  speaker database $speakers: UBM on June, IvrvoiceRU, Menardi; mr_a = Carlo, mr_b = Allison"
+# The scene's people enrolled on material the scene never shows or plays (scripts/lib/prereqs.sh;
+# for the paper-2 scene: mr_a = ORL s5 1..5 and Carlo's first 300 s, mr_b = ORL s12 1..5 and
+# Allison's, the background model on June, IvrvoiceRU and Menardi). Kept while the scene and the
+# face and speaker configs are unchanged.
+prepare_databases "$scene"
+echo "  face database $faces, speaker database $speakers: $(cut -f1 <<<"$people" | tr '\n' ' ')"
 duration_s=$(sed -n 's/^duration_s: *\([0-9.]*\).*/\1/p' "$scene")
 [ -n "$duration_s" ] || die "$scene: no duration_s"
 

@@ -25,11 +25,12 @@
 #       [--duration S] [--out DIR]
 #       the robot's own devices; runs for --duration seconds (default: until Ctrl-C)
 #
-# Options for both: --face-db FILE, --speaker-db FILE (default: the demo's databases, built if
-# missing), --no-stereo, --deployment FILE. Environment: SIGTRACK_BUILD_DIR (default build),
-# SIGTRACK_BIN (use the executables of this folder, build nothing), SIGTRACK_RECORD_LEAD_S
-# (seconds between starting the nodes and the sensors' common start, default 15),
-# SIGTRACK_RECORD_STEREO_FPS (simulated stereo pairs per second, default 5 as in the demo).
+# Options for both: --face-db FILE, --speaker-db FILE (default: the scene's people's databases,
+# built if missing; for --live the demo scene's), --no-stereo, --deployment FILE.
+# Environment: SIGTRACK_BUILD_DIR (default build), SIGTRACK_BIN (use the executables of this
+# folder, build nothing), SIGTRACK_RECORD_LEAD_S (seconds between starting the nodes and the
+# sensors' common start, default 15), SIGTRACK_RECORD_STEREO_FPS (simulated stereo pairs per
+# second, default 5 as in the demo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -110,7 +111,10 @@ rm -rf "$out"
 mkdir -p "$out/logs" "$out/media"
 out=$(realpath "$out")
 if [ -z "$face_db" ] || [ -z "$speaker_db" ]; then
-  prepare_databases
+  # The scene's people (for --live: the demo scene's, unless --face-db and --speaker-db name the
+  # robot's own databases).
+  db_scene=$(realpath "$scene")
+  prepare_databases "$db_scene"
   face_db=${face_db:-$faces}
   speaker_db=${speaker_db:-$speakers}
 fi

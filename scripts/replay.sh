@@ -96,7 +96,7 @@ out=${out:-$dir/replay}
 
 # ---------------------------------------------------------------- executables
 targets=(sig-sound sig-face sig-speaker sig-stereo sig-association sig-attention sig-motor
-  sig-viewer sig-bag sig-score)
+  sig-viewer sig-bag sig-scene sig-score)
 if [ -n "${SIGTRACK_BIN:-}" ]; then
   bin=$(realpath "$SIGTRACK_BIN")
 else
@@ -114,7 +114,13 @@ source "$root/scripts/lib/nodes.sh"
 if [ -z "$face_db" ] || [ -z "$speaker_db" ]; then
   # shellcheck source=scripts/lib/prereqs.sh
   source "$root/scripts/lib/prereqs.sh"
-  prepare_databases
+  # The recorded scene's people (a simulated recording), else the demo scene's.
+  db_scene=$(mf source "")
+  case $db_scene in
+    sim:*) db_scene=${db_scene#sim:} ;;
+    *) db_scene=$root/config/scenes/paper2-two-speakers.yaml ;;
+  esac
+  prepare_databases "$db_scene"
   face_db=${face_db:-$faces}
   speaker_db=${speaker_db:-$speakers}
 fi

@@ -4,8 +4,10 @@
 //   sig-speaker --db speakers.db --input alsa:sigtrack_mics      live, publishes speaker events
 //   sig-speaker --db speakers.db --input sim:config/scenes/x.yaml  live from the simulator
 //   sig-speaker --db speakers.db --input x.wav --events-out speakers.jsonl   batch, no network
-//   sig-speaker --db speakers.db train-ubm [--max-seconds S] FILES|FOLDERS...  background model
-//   sig-speaker --db speakers.db enroll --name X [--max-seconds S] [--replace] FILES|FOLDERS...
+//   sig-speaker --db speakers.db train-ubm [--max-seconds S] [--exclude F...] FILES|FOLDERS...
+//                                                                           background model
+//   sig-speaker --db speakers.db enroll --name X [--max-seconds S] [--exclude F...] [--replace]
+//               FILES|FOLDERS...
 //   sig-speaker --db speakers.db list
 //   sig-speaker --db speakers.db remove --name X
 //
@@ -21,6 +23,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <set>
 
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/node/node_main.hpp"
@@ -58,6 +61,7 @@ struct Options {
   std::string speaker_name;
   std::vector<std::string> files;
   double max_seconds = 0.0;
+  std::vector<std::string> exclude;  // files never read (e.g. a test scene's own recordings)
   bool replace = false;
 };
 
@@ -109,7 +113,8 @@ MonoRecording read_mono(const fs::path& path) {
 }
 
 // Features of every recording of the arguments (each argument limited to the files that start
-// in its first max_seconds, when > 0).
+// in its first max_seconds, when > 0), leaving out the excluded files before the seconds are
+// counted: the held-out material of a scene stays out of its models whatever its place.
 struct Material {
   std::vector<speaker::FeatureMatrix> recordings;
   std::vector<std::string> sources;
@@ -119,16 +124,28 @@ struct Material {
 };
 
 Material read_material(const std::vector<std::string>& args, double max_seconds,
-                       const speaker::SpeakerConfig& cfg, spdlog::logger& log) {
+                       const std::vector<std::string>& exclude, const speaker::SpeakerConfig& cfg,
+                       spdlog::logger& log) {
+  std::set<fs::path> excluded;
+  for (const auto& e : exclude) {
+    std::error_code ec;
+    const auto c = fs::weakly_canonical(e, ec);
+    excluded.insert(ec ? fs::path(e) : c);
+  }
   std::uint64_t seed = 0;
   Material m;
   for (const auto& arg : args) {
     double arg_s = 0.0;
-    std::size_t used = 0;
+    std::size_t used = 0, skipped = 0;
     // Clean and (enrolment.augmentation) in simulated rooms, each normalised as one stream.
     speaker::TrainingMaterial material(cfg.features, cfg.enrolment.augmentation, ++seed);
     for (const auto& f : audio_files(arg)) {
       if (max_seconds > 0.0 && arg_s >= max_seconds) break;
+      std::error_code ec;
+      if (excluded.count(fs::weakly_canonical(f, ec)) > 0) {
+        ++skipped;
+        continue;
+      }
       const auto rec = read_mono(f);
       const double dur = static_cast<double>(rec.samples.size()) / rec.sample_rate_hz;
       arg_s += dur;
@@ -140,7 +157,11 @@ Material read_material(const std::vector<std::string>& args, double max_seconds,
     m.voiced_s += material.voiced_s();
     for (auto& r : material.take()) m.recordings.push_back(std::move(r));
     m.sources.push_back(arg);
-    log.info("{}: {} files, {:.1f} s of audio", arg, used, arg_s);
+    if (skipped > 0)
+      log.info("{}: {} files, {:.1f} s of audio ({} excluded files left out)", arg, used, arg_s,
+               skipped);
+    else
+      log.info("{}: {} files, {:.1f} s of audio", arg, used, arg_s);
   }
   log.info("{:.1f} s of audio, {:.1f} s of it voiced", m.audio_s, m.voiced_s);
   return m;
@@ -186,7 +207,7 @@ int cmd_train_ubm(node::NodeContext& ctx, const Options& o, const speaker::Speak
         " enrolled speakers, adapted from its background model; a new background model would "
         "invalidate them: remove them first, or start a new database");
   db.feature_signature = speaker::feature_signature(cfg.features);
-  const auto m = read_material(o.files, o.max_seconds, cfg, ctx.log());
+  const auto m = read_material(o.files, o.max_seconds, o.exclude, cfg, ctx.log());
   speaker::EmReport report;
   const auto start = std::chrono::steady_clock::now();
   db.ubm = speaker::train_background_model(m.recordings, cfg.background,
@@ -224,7 +245,7 @@ int cmd_enroll(node::NodeContext& ctx, const Options& o, const speaker::SpeakerC
   if (db.find(o.speaker_name) != nullptr && !o.replace)
     throw speaker::DatabaseError(path.string() + " already has '" + o.speaker_name +
                                  "' (add --replace to enrol again)");
-  const auto m = read_material(o.files, o.max_seconds, cfg, ctx.log());
+  const auto m = read_material(o.files, o.max_seconds, o.exclude, cfg, ctx.log());
   auto s = speaker::enrol_speaker(o.speaker_name, *db.ubm, m.recordings, cfg.enrolment,
                                   cfg.features.mfcc.hop_ms / 1000.0, m.voiced_s);
   s.enrolled_unix_s = now_unix_s();
@@ -419,12 +440,14 @@ int main(int argc, char** argv) {
         "while speakers are enrolled)");
     o.train_ubm->add_option("--max-seconds", o.max_seconds,
                             "From each argument only the files that start in its first S seconds");
+    o.train_ubm->add_option("--exclude", o.exclude, "Files never to read (held-out material)");
     o.train_ubm->add_option("files", o.files, "Audio files or folders (any rate)")->required();
     o.enroll = app.add_subcommand("enroll", "Enrol a speaker from recordings of their speech");
     o.enroll->add_option("--name", o.speaker_name, "The speaker's name")->required();
     o.enroll->add_option("--max-seconds", o.max_seconds,
                          "From each argument only the files that start in its first S seconds");
     o.enroll->add_flag("--replace", o.replace, "Enrol again a speaker already in the database");
+    o.enroll->add_option("--exclude", o.exclude, "Files never to read (held-out material)");
     o.enroll->add_option("files", o.files, "Audio files or folders (any rate)")->required();
     o.list = app.add_subcommand("list", "List the background model and the enrolled speakers");
     o.remove = app.add_subcommand("remove", "Remove an enrolled speaker");

@@ -26,3 +26,15 @@ foreach(t sig-sound sig-face sig-speaker sig-stereo sig-association sig-attentio
     add_dependencies(test_system_paper2_scenario ${t})
   endif()
 endforeach()
+
+sigtrack_add_system_test(test_system_paper1_scenarios SOURCES e2e/test_paper1_scenarios.cpp
+  DEPS Boost::boost nlohmann_json::nlohmann_json LABELS "e2e;long" TIMEOUT 900)
+foreach(t sig-sound sig-face sig-speaker sig-stereo sig-association sig-attention sig-motor
+    sig-viewer sig-bag sig-scene sig-score)
+  if(TARGET ${t})
+    add_dependencies(test_system_paper1_scenarios ${t})
+  endif()
+endforeach()
+# The whole-system runs are real-time on 2 cores: never two at once.
+set_tests_properties(test_system_record_replay test_system_paper2_scenario
+  test_system_paper1_scenarios PROPERTIES RESOURCE_LOCK whole_system)

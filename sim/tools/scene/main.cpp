@@ -20,12 +20,22 @@
 // writes the truth of a closed-loop run: the people where the scene puts them, seen from the body
 // yaw the run's motor states give (capture time − N = scene time; linear between states), so
 // that "in view" and "face visible" follow the body as it really turned, not the scene's script.
+//
+//   sig-scene people config/scenes/paper2-two-speakers.yaml
+//
+// prints one line per person, tab-separated: name, the folder of the face images the scene shows,
+// those images' file names (comma-separated), the folder of the voice files it plays, and those
+// files' names. The scripts enrol each person on the rest of those folders (material the scene
+// never shows or plays: sim/README.md, "Material held out from enrolment").
 #include <sndfile.h>
 
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/eventlog/motor_log.hpp"
@@ -146,6 +156,39 @@ std::vector<sim::YawSample> read_yaw_samples(const std::string& path, std::int64
   return yaw;
 }
 
+// The folder of a person's material and the names of the files the scene uses from it; all of
+// them must share one folder, or "the rest of the folder" would not be held-out material.
+std::pair<fs::path, std::string> material_folder(const sim::Person& p,
+                                                 const std::vector<fs::path>& files,
+                                                 const char* what) {
+  if (files.empty()) return {fs::path(), std::string()};
+  const auto folder = files.front().parent_path();
+  std::string names;
+  for (const auto& f : files) {
+    if (f.parent_path() != folder)
+      throw std::runtime_error("person " + p.name + ": the " + what + " files lie in " +
+                               folder.string() + " and " + f.parent_path().string() +
+                               ": expected one folder per person");
+    names += (names.empty() ? "" : ",") + f.filename().string();
+  }
+  return {folder, names};
+}
+
+int run_people(node::NodeContext& ctx, const Options& o) {
+  sim::SceneOptions scene_options;
+  scene_options.event_defaults = sim::load_event_noise_file(sim::default_event_noise_file());
+  const auto scene = sim::load_scene(o.scene, scene_options);
+  ctx.check_params();
+  for (const auto& p : scene.people) {
+    const auto [face_dir, faces] = material_folder(p, p.face_images, "face image");
+    const auto [voice_dir, voices] = material_folder(p, p.voice, "voice");
+    std::cout << p.name << '\t' << face_dir.string() << '\t' << faces << '\t' << voice_dir.string()
+              << '\t' << voices << '\n';
+  }
+  std::cout << std::flush;
+  return 0;
+}
+
 int run_truth(node::NodeContext& ctx, const Options& o) {
   sim::SceneOptions scene_options;
   scene_options.event_defaults = sim::load_event_noise_file(sim::default_event_noise_file());
@@ -173,6 +216,7 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App* render = nullptr;
   CLI::App* truth = nullptr;
+  CLI::App* people = nullptr;
   node::NodeProgram program;
   program.program = "sig-scene";
   program.node = "scene";
@@ -206,8 +250,14 @@ int main(int argc, char** argv) {
                      "Capture time of the scene's time 0 in the log (the demo's start_time_ns)")
         ->capture_default_str();
     truth->add_option("--out,-o", o.out, "Output truth file (.jsonl)")->required();
+    people = app.add_subcommand(
+        "people", "List a scene's people and the folders of their face images and voice");
+    people->add_option("scene", o.scene, "Scene file (config/scenes/*.yaml)")
+        ->required()
+        ->check(CLI::ExistingFile);
   };
   program.run = [&](node::NodeContext& ctx) {
+    if (people->parsed()) return run_people(ctx, o);
     return truth->parsed() ? run_truth(ctx, o) : run_render(ctx, o);
   };
   return node::run_node_main(argc, argv, program);

@@ -18,160 +18,21 @@
 // afterwards (report.md, run.jsonl). Needs every node built and the demo's data; skipped without.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
-#include <string>
-#include <vector>
 
-#include "child_process.hpp"
-#include "system_scripts.hpp"
-#include "temp_dir.hpp"
+#include "scenario_run.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
-using json = nlohmann::json;
 using namespace sigtrack::testing;
 
-struct StreamView {
-  std::uint64_t id = 0;
-  std::string kind;
-  double azimuth_deg = 0.0;
-  std::set<std::string> member_kinds;  // association streams: the kinds of their members
-};
-struct Snapshot {
-  double t_s = 0.0;  // scene time
-  std::vector<StreamView> streams;
-};
-struct Command {
-  double t_s = 0.0;
-  double target_yaw_deg = 0.0;
-};
-struct TruthPerson {
-  double world_azimuth_deg = 0.0;
-};
-
-struct ScenarioRun {
-  bool ok = false;
-  std::string why;
-  std::vector<Snapshot> snapshots;
-  std::vector<Command> commands;
-  std::vector<std::map<std::string, TruthPerson>> truth;  // every 10 ms
-  std::vector<double> body_yaw_deg;                       // the truth's, every 10 ms
-  json score;
-  double truth_azimuth(const std::string& who, double t_s) const {
-    const auto i = static_cast<std::size_t>(
-        std::clamp(std::lround(t_s * 100.0), 0L, static_cast<long>(truth.size()) - 1));
-    return truth[i].at(who).world_azimuth_deg;
-  }
-};
-
-double angle_diff_deg(double a, double b) { return std::abs(std::remainder(a - b, 360.0)); }
-
-std::int64_t as_i64(const json& j) {
-  return j.is_string() ? std::stoll(j.get<std::string>()) : j.get<std::int64_t>();
-}
-
 const ScenarioRun& the_run() {
-  static ScenarioRun run = [] {
-    ScenarioRun r;
-    if (!demo_data_present()) {
-      r.why = "needs SIG_DATA_DIR/data/orl_faces and the Asterisk voices (DATA.md)";
-      return r;
-    }
-    if (const auto m = missing_executable(); !m.empty()) {
-      r.why = m + " is not built";
-      return r;
-    }
-    const char* cache = std::getenv("SIGTRACK_SCENE_CACHE");
-    const fs::path base = fs::path(cache != nullptr ? cache : "/tmp") / "paper2-scenario";
-    fs::create_directories(base);
-    const auto out = base / "out";
-    setenv("SIGTRACK_DEMO_BIN", system_bin().c_str(), 1);
-    setenv("SIGTRACK_DEMO_SKIP_SETUP", "1", 1);
-    setenv("SIGTRACK_DEMO_OUT", out.c_str(), 1);
-    setenv("SIGTRACK_CACHE_DIR", (base / "cache").c_str(), 1);
-    setenv("SIGTRACK_DEMO_DEPLOYMENT", private_deployment(base).c_str(), 1);
-    if (run_script("demo.sh", {}, base, "demo", std::chrono::seconds(300)) != 0) {
-      r.why = "scripts/demo.sh failed";
-      return r;
-    }
-    const auto start_ns = std::stoll(read_file(out / "start_time_ns"));
-    std::ifstream log(out / "run.jsonl");
-    for (std::string line; std::getline(log, line);) {
-      const auto j = json::parse(line);
-      if (j.contains("stream_snapshot")) {
-        const auto& s = j["stream_snapshot"];
-        Snapshot snap;
-        snap.t_s = static_cast<double>(as_i64(s["header"]["capture_time_ns"]) - start_ns) * 1e-9;
-        std::map<std::uint64_t, std::string> kinds;
-        for (const auto& st : s.value("streams", json::array()))
-          kinds[static_cast<std::uint64_t>(as_i64(st["id"]))] = st.value("kind", "");
-        for (const auto& st : s.value("streams", json::array())) {
-          if (st.value("state", "") == "STREAM_ENDED") continue;
-          StreamView v;
-          v.id = static_cast<std::uint64_t>(as_i64(st["id"]));
-          v.kind = st.value("kind", "");
-          v.azimuth_deg = st.value("azimuth_deg", 0.0);
-          for (const auto& m : st.value("member_ids", json::array()))
-            if (auto k = kinds.find(static_cast<std::uint64_t>(as_i64(m))); k != kinds.end())
-              v.member_kinds.insert(k->second);
-          snap.streams.push_back(std::move(v));
-        }
-        r.snapshots.push_back(std::move(snap));
-      } else if (j.contains("motor_command")) {
-        const auto& c = j["motor_command"];
-        r.commands.push_back(
-            {static_cast<double>(as_i64(c["header"]["capture_time_ns"]) - start_ns) * 1e-9,
-             c.value("target_yaw_deg", 0.0)});
-      }
-    }
-    std::ifstream truth(out / "truth-closed-loop.jsonl");
-    for (std::string line; std::getline(truth, line);) {
-      std::map<std::string, TruthPerson> frame;
-      const auto tj = json::parse(line);  // kept: a range over a temporary's member dangles
-      r.body_yaw_deg.push_back(tj.at("body_yaw_deg").get<double>());
-      for (const auto& p : tj.at("people"))
-        frame[p["name"].get<std::string>()] = {p["world_azimuth_deg"].get<double>()};
-      r.truth.push_back(std::move(frame));
-    }
-    r.score = json::parse(read_file(out / "score-streams.json"));
-    std::cout << read_file(out / "report.md") << std::flush;
-    r.ok = !r.snapshots.empty() && !r.truth.empty();
-    if (!r.ok) r.why = "the run recorded no snapshots or no truth";
-    return r;
-  }();
+  static const ScenarioRun run = run_scenario("paper2-two-speakers");
   return run;
 }
 
-#define REQUIRE_RUN()                                                                     \
-  const ScenarioRun& run = the_run();                                                     \
-  if (!run.ok && run.why.find("needs") == 0) GTEST_SKIP() << run.why;                     \
-  if (!run.ok && run.why.find("not built") != std::string::npos) GTEST_SKIP() << run.why; \
-  ASSERT_TRUE(run.ok) << run.why
-
-// The first time in [from_s, to_s] an association stream near `who` (10°: the papers' sound gate)
-// has members of all the kinds asked for.
-std::optional<double> association_formed(const ScenarioRun& run, const std::string& who,
-                                         double from_s, double to_s,
-                                         const std::set<std::string>& kinds) {
-  for (const auto& s : run.snapshots) {
-    if (s.t_s < from_s || s.t_s > to_s) continue;
-    for (const auto& st : s.streams) {
-      if (st.kind != "STREAM_ASSOCIATION") continue;
-      if (angle_diff_deg(st.azimuth_deg, run.truth_azimuth(who, s.t_s)) > 10.0) continue;
-      bool all = true;
-      for (const auto& k : kinds) all = all && st.member_kinds.count(k) > 0;
-      if (all) return s.t_s;
-    }
-  }
-  return std::nullopt;
-}
+#define REQUIRE_RUN() SIGTRACK_REQUIRE_RUN(the_run())
 
 // The system runs the scene end to end: every node up, snapshots every sync tick (100 ms) over
 // the whole scene with no gap over 0.5 s (five ticks: a stall), attention commanding the motor
@@ -179,26 +40,12 @@ std::optional<double> association_formed(const ScenarioRun& run, const std::stri
 // than 20° (the scene has no one straight ahead to keep it still).
 TEST(Paper2Scenario, AllEightNodesRunTheSceneAndTheLoopCloses) {
   REQUIRE_RUN();
-  double first = 1e9, last = -1e9, max_gap = 0.0, prev = 0.0;
-  bool have_prev = false;
-  for (const auto& s : run.snapshots) {
-    if (s.t_s < 0.0 || s.t_s > 20.0) continue;
-    first = std::min(first, s.t_s);
-    last = std::max(last, s.t_s);
-    if (have_prev) max_gap = std::max(max_gap, s.t_s - prev);
-    prev = s.t_s;
-    have_prev = true;
-  }
-  EXPECT_LE(first, 0.5);
-  EXPECT_GE(last, 19.5);
-  EXPECT_LE(max_gap, 0.5);
+  EXPECT_EQ(loop_ran(run, 20.0), "");
   EXPECT_GE(run.commands.size(), 100U);  // 20 s at one command per 100 ms snapshot: ~200
   double max_abs_yaw = 0.0;
   for (const auto& y : run.body_yaw_deg) max_abs_yaw = std::max(max_abs_yaw, std::abs(y));
   EXPECT_GE(max_abs_yaw, 20.0);
-  std::cout << "[ run      ] MOTA " << run.score.value("mota", 0.0) << ", IDF1 "
-            << run.score.value("idf1", 0.0) << ", ID switches " << run.score.value("id_switches", 0)
-            << "\n";
+  print_scores(run);
 }
 
 // t1-t2: A talks from 1.0 s out of sight at 100°; the robot turns toward the sound. The body can
@@ -272,9 +119,9 @@ TEST(Paper2Scenario, DISABLED_T10TheAssociationOnBHasItsMembers) {
 // loop.
 TEST(Paper2Scenario, DISABLED_MeetsTheTrackingAims) {
   REQUIRE_RUN();
-  EXPECT_GE(run.score.at("mota").get<double>(), 0.9);
-  EXPECT_GE(run.score.at("idf1").get<double>(), 0.9);
-  EXPECT_LE(run.score.at("id_switches").get<int>(), 1);
+  EXPECT_GE(run.mota(), 0.9);
+  EXPECT_GE(run.idf1(), 0.9);
+  EXPECT_LE(run.id_switches(), 1);
 }
 
 }  // namespace
