@@ -10,6 +10,17 @@
 //   paper1-four-in-turn       four people round the robot talk in turn.
 // Each run takes about a minute; the outputs stay in $SIGTRACK_SCENE_CACHE/<scene>-scenario/out
 // (report.md, run.jsonl). Needs every node built and the demo's data; skipped without.
+//
+// Enabled: each scene runs end to end. The scene-specific checks are DISABLED_ until they hold;
+// measured on 2026-12-13 (one run each, 2 cores):
+//   Fig. 5     MOTA -0.52, IDF1 0.39, 15 ID switches; focus A at 4.1 s, B at 13.1 s, then A,
+//              B, A again (the check wants A by 4 s: missed by 0.1 s);
+//   crossing   MOTA -0.16, IDF1 0.41, 12 ID switches;
+//   four       MOTA -0.44, IDF1 0.30, 21 ID switches; turned to 5 of the 8 talkers within their
+//              turn (all four of round 1, 1.2-2.8 s after they began; of round 2 only H).
+// The main causes, from the snapshots: two association streams on one person (Fig. 5: ~160 of
+// 415 snapshots), a stereo object on the room's wall (Fig. 5: one false stereo stream for 12 s),
+// and separate face/stereo streams beside a person's association while they wait to join it.
 #include <gtest/gtest.h>
 
 #include <cmath>
