@@ -92,14 +92,35 @@ void print_focus(const std::vector<std::pair<double, std::string>>& seq) {
   std::fflush(stdout);
 }
 
-// ---------------------------------------------------------------- the 40 s benchmark (Fig. 5)
+// ---------------------------------------------------------------- every scene
 
-TEST(Fig5Scenario, AllEightNodesRunTheScene) {
-  SIGTRACK_REQUIRE_RUN(run_of("paper1-fig5-two-speakers"));
-  EXPECT_EQ(loop_ran(run, 40.0), "");
+struct SceneCase {
+  const char* scene;
+  double duration_s;  // the scene file's duration_s
+};
+class EveryScene : public ::testing::TestWithParam<SceneCase> {};
+
+// The whole loop runs each scene end to end (loop_ran: snapshots throughout, commands answered);
+// the scores and the people attended in turn are printed.
+TEST_P(EveryScene, AllEightNodesRunTheScene) {
+  SIGTRACK_REQUIRE_RUN(run_of(GetParam().scene));
+  EXPECT_EQ(loop_ran(run, GetParam().duration_s), "");
   print_scores(run);
   print_focus(focus_sequence(run));
 }
+
+INSTANTIATE_TEST_SUITE_P(Paper1, EveryScene,
+                         ::testing::Values(SceneCase{"paper1-fig5-two-speakers", 40.0},
+                                           SceneCase{"paper1-crossing-talkers", 20.0},
+                                           SceneCase{"paper1-four-in-turn", 26.0}),
+                         [](const ::testing::TestParamInfo<SceneCase>& info) {
+                           std::string name = info.param.scene + 7;  // without "paper1-"
+                           for (auto& ch : name)
+                             if (ch == '-') ch = '_';
+                           return name;
+                         });
+
+// ---------------------------------------------------------------- the 40 s benchmark (Fig. 5)
 
 // Paper 1 §5: the focus goes to A (t1, in view and talking from 1 s) and later to B (t8, once A
 // has left the view and B's voice draws the robot round, ~19.5..22 s); the closed loop may take
@@ -136,13 +157,6 @@ TEST(Fig5Scenario, DISABLED_AsAssociationBridgesTheOcclusion) {
 
 // ---------------------------------------------------------------- crossing talkers
 
-TEST(CrossingScenario, AllEightNodesRunTheScene) {
-  SIGTRACK_REQUIRE_RUN(run_of("paper1-crossing-talkers"));
-  EXPECT_EQ(loop_ran(run, 20.0), "");
-  print_scores(run);
-  print_focus(focus_sequence(run));
-}
-
 // The association issue's aims on this scene (the event-level replay meets them: 0.910 / 0.957 /
 // 0 switches), here in closed loop with the real sensor nodes.
 TEST(CrossingScenario, DISABLED_MeetsTheTrackingAims) {
@@ -174,13 +188,6 @@ std::vector<Turn> turns_of(const ScenarioRun& run) {
     }
   }
   return turns;
-}
-
-TEST(FourInTurnScenario, AllEightNodesRunTheScene) {
-  SIGTRACK_REQUIRE_RUN(run_of("paper1-four-in-turn"));
-  EXPECT_EQ(loop_ran(run, 26.0), "");
-  print_scores(run);
-  print_focus(focus_sequence(run));
 }
 
 // Each talker draws the robot round during their turn: a motor command within 15° of the talker
