@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -98,6 +99,7 @@ struct SceneCase {
   const char* scene;
   double duration_s;  // the scene file's duration_s
 };
+void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.scene; }
 class EveryScene : public ::testing::TestWithParam<SceneCase> {};
 
 // The whole loop runs each scene end to end (loop_ran: snapshots throughout, commands answered);
@@ -113,8 +115,8 @@ INSTANTIATE_TEST_SUITE_P(Paper1, EveryScene,
                          ::testing::Values(SceneCase{"paper1-fig5-two-speakers", 40.0},
                                            SceneCase{"paper1-crossing-talkers", 20.0},
                                            SceneCase{"paper1-four-in-turn", 26.0}),
-                         [](const ::testing::TestParamInfo<SceneCase>& info) {
-                           std::string name = info.param.scene + 7;  // without "paper1-"
+                         [](const ::testing::TestParamInfo<SceneCase>& param_info) {
+                           std::string name = param_info.param.scene + 7;  // without "paper1-"
                            for (auto& ch : name)
                              if (ch == '-') ch = '_';
                            return name;
