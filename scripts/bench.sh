@@ -8,6 +8,9 @@
 #                                    (one core), and bench_audition_pipeline (per-block cost,
 #                                    frame-to-event latency p50/p99)
 #   bash scripts/bench.sh face       sig-face: fps and latency p50/p99, 640x480, two faces, one core
+#   bash scripts/bench.sh latency    the demo's closed loop: sensor capture -> motor command p50/p99
+#                                    on loopback and with 20 ms added between sensor and core hosts
+#                                    (scripts/bench/latency.sh; root; not part of "all")
 # Throughput: one publisher process pinned to CPU 0, one subscriber pinned to CPU 1, ~100-byte
 # events, as fast as the publisher can go. Latency: the same pair at 10 000 events/s; latency is
 # the subscriber's receive time minus the publisher's capture stamp (same host, same monotonic clock).
@@ -147,4 +150,8 @@ if [ "$what" = all ] || [ "$what" = face ]; then
     echo "== face: FacePipeline::process per frame (fps, latency p50/p99), one core (CPU 0)"
     pin 0 "$BUILD/bench/bench_face"
   fi
+fi
+if [ "$what" = latency ]; then
+  echo "== latency: the demo's closed loop, sensor capture -> motor command (scripts/bench/latency.sh)"
+  BUILD_DIR=$BUILD bash scripts/bench/latency.sh
 fi
