@@ -25,11 +25,18 @@ port_of() {  # the node's port in the deployment file (flow or block style)
   python3 "$root/scripts/demo/deployment_port.py" "$deployment" "$1"
 }
 
+listening() {  # listening PORT: a socket listens on the port here (ss; else a test connection)
+  if command -v ss >/dev/null; then
+    [ -n "$(ss -Hltn "sport = :$1" 2>/dev/null)" ]
+  else
+    (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null
+  fi
+}
 check_ports_free() {  # check_ports_free NODE...
   local n p
   for n in "$@"; do
     p=$(port_of "$n")
-    if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
+    if listening "$p"; then
       die "port $p (node $n) is in use: stop what listens there or give another deployment"
     fi
   done
