@@ -75,6 +75,10 @@ audition:
     min_snr_db: 12
     onset_min_rise_db: 3
     onset_frames: 3
+    # ours: when a track passes the gate, its frames held back before it (no older than this)
+    # are emitted too, each with its own capture time: the first 60 ms of every voiced run. Kept
+    # well inside the association's 200 ms delay window (config/association.yaml delay_ms).
+    hold_back_ms: 100
   separation:
     half_width_bins: 2         # ours: a Hann main lobe, > 99 % of each partial's energy
   # Active audition (issue 4 step 6): while the body turns the motor is loud in the mics.
@@ -159,6 +163,10 @@ audition:
       # the peak picker found.
       evidence: comb
       comb_search_bins: 1        # ours: 1 bin (11.7 Hz) absorbs a 0.4 % F0 error at 3 kHz
+      # ours: each harmonic sums its bin +-2 bins, the main lobe of the Hann window (stft.window):
+      # a steady partial has one interaural phase over its lobe, so the lobe adds its energy
+      # against noise and room, not another direction (0 = the bin alone)
+      comb_lobe_bins: 2
       # Steer the head model's interaural level too (its IID, from the same sphere / SOFA /
       # calibration table; 0 for epipolar and free field), not only its phase: tells the sides
       # apart where few harmonics leave phase-only lobes.

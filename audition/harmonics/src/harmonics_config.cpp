@@ -40,6 +40,7 @@ void validate(const HarmonicsConfig& c) {
   const VoicingConfig& v = c.voicing;
   check(v.min_track_frames >= 1, "voicing.min_track_frames", "must be >= 1");
   check(v.onset_frames >= 1, "voicing.onset_frames", "must be >= 1");
+  check(v.hold_back_ms >= 0.0, "voicing.hold_back_ms", "must be >= 0");
   check(c.separation.half_width_bins >= 0 && c.separation.half_width_bins <= 64,
         "separation.half_width_bins", "must be in [0, 64]");
 }
@@ -89,6 +90,7 @@ HarmonicsConfig load_harmonics_config(const config::Section& audition) {
     v.onset_min_rise_db =
         s->get_in_range<double>("onset_min_rise_db", v.onset_min_rise_db, -200.0, 200.0);
     v.onset_frames = s->get_in_range<int>("onset_frames", v.onset_frames, 1, 1000);
+    v.hold_back_ms = s->get_in_range<double>("hold_back_ms", v.hold_back_ms, 0.0, 1e4);
   }
   if (const auto s = audition.optional_section("separation")) {
     c.separation.half_width_bins =

@@ -158,6 +158,7 @@ LocalizationConfig load_localization_config(const config::Section& audition) {
           srp->get_in_range<double>("coherence_exponent", h.coherence_exponent, 0.0, 16.0);
       h.comb = srp->get_choice("evidence", "comb", {"comb", "peaks"}) == "comb";
       h.comb_search_bins = srp->get_in_range<int>("comb_search_bins", h.comb_search_bins, 0, 16);
+      h.comb_lobe_bins = srp->get_in_range<int>("comb_lobe_bins", h.comb_lobe_bins, 0, 16);
       h.interaural_level = srp->get<bool>("interaural_level", h.interaural_level);
       h.onset_lookback_ms =
           srp->get_in_range<double>("onset_lookback_ms", h.onset_lookback_ms, 1.0, 1e4);

@@ -78,6 +78,14 @@ struct AuditionPipeline::Impl {
   std::deque<std::vector<double>> past_power;
   std::size_t onset_lookback_frames = 1;
 
+  // Voicing hold-back: per track, its frames not yet voiced (at most hold_back_frames old).
+  struct HeldFrame {
+    F0TrackUpdate update;
+    bool moving;
+  };
+  std::map<std::uint64_t, std::deque<HeldFrame>> held;
+  std::uint64_t hold_back_frames = 0;
+
   PeakFrame peak_frame;
   std::vector<float> ears;
   std::vector<SeparatedTrack> finished_tracks;
@@ -116,6 +124,9 @@ struct AuditionPipeline::Impl {
     onset_lookback_frames = std::max<std::size_t>(
         1, static_cast<std::size_t>(
                std::lround(config.localization.harmonic_srp.onset_lookback_ms / (hop_s * 1e3))));
+    // The whole frames that fit in voicing.hold_back_ms (100 ms at 30 ms hops: 3).
+    hold_back_frames = static_cast<std::uint64_t>(
+        std::floor(config.harmonics.voicing.hold_back_ms / (hop_s * 1e3) + 1e-9));
     gcc_window_frames = std::max<std::size_t>(
         1, static_cast<std::size_t>(
                std::lround(config.harmonics.tracking.evidence_window_ms / (hop_s * 1e3))));
@@ -231,6 +242,15 @@ struct AuditionPipeline::Impl {
           b.cross = w * xl * std::conj(xr);
           b.power_left = w * std::norm(xl);
           b.power_right = w * std::norm(xr);
+          // The rest of the partial's main lobe (comb_lobe_bins each side of its bin).
+          for (int k = best - c.comb_lobe_bins; k <= best + c.comb_lobe_bins; ++k) {
+            if (k == best || k < 1 || k >= frame.bins) continue;
+            const std::complex<double> yl = l[static_cast<std::size_t>(k)];
+            const std::complex<double> yr = r[static_cast<std::size_t>(k)];
+            b.cross += w * yl * std::conj(yr);
+            b.power_left += w * std::norm(yl);
+            b.power_right += w * std::norm(yr);
+          }
           b.frames = 1;
         }
         now.harmonics.push_back(b);
@@ -257,6 +277,49 @@ struct AuditionPipeline::Impl {
     });
   }
 
+  v1::SoundEvent make_event(const F0TrackUpdate& u, const LocalizationResult& loc, bool moving,
+                            std::uint32_t group_index) const {
+    v1::SoundEvent e;
+    auto* h = e.mutable_header();
+    // Stamped with the capture time of the frame's first sample (the issue: "stamped with the
+    // capture time of its frame"); the node turns it into the master time base.
+    h->set_capture_time_ns(u.capture_time_ns);
+    h->set_local_capture_time_ns(u.capture_time_ns);
+    e.set_f0_hz(u.group.f0_hz);
+    for (const auto& g : u.group.harmonics) {
+      auto* p = e.add_peaks();
+      p->set_frequency_hz(g.peak.frequency_hz);
+      p->set_power_db(10.0 * std::log10(std::max(g.peak.power, 1e-30)));
+      p->set_ipd_rad(std::arg(g.peak.left * std::conj(g.peak.right)));
+      p->set_iid_db(10.0 * std::log10(std::max(std::norm(g.peak.left), 1e-30) /
+                                      std::max(std::norm(g.peak.right), 1e-30)));
+      p->set_harmonic_number(static_cast<std::uint32_t>(g.harmonic_number));
+    }
+    for (const auto& d : loc.n_best) {
+      auto* c = e.add_candidates();
+      c->set_azimuth_deg(d.azimuth_deg);
+      c->set_belief(d.belief);
+    }
+    e.set_group_id(group_index);
+    e.set_frame_duration_ms(1e3 * config.spectrum.stft.frame_size / format.sample_rate_hz);
+    e.set_power_db(10.0 * std::log10(std::max(u.group.power, 1e-30)));
+    e.set_motor_noise(moving);
+    e.set_track_id(u.track_id);
+    e.set_snr_db(u.snr_db);
+    e.set_onset_time_ns(u.onset_time_ns);
+    return e;
+  }
+
+  // Held-back frames of tracks that ended (or waited too long) are never emitted.
+  void forget_old_held_frames(std::uint64_t frame_index) {
+    for (auto it = held.begin(); it != held.end();) {
+      auto& frames = it->second;
+      while (!frames.empty() && frame_index - frames.front().update.frame_index > hold_back_frames)
+        frames.pop_front();
+      it = frames.empty() ? held.erase(it) : std::next(it);
+    }
+  }
+
   void on_frame(const StftFrame& frame, std::vector<v1::SoundEvent>& events) {
     ++stats.frames;
     peaks.process(frame, peak_frame);
@@ -271,6 +334,7 @@ struct AuditionPipeline::Impl {
     std::vector<F0TrackUpdate> voiced;
     std::uint32_t group_index = 0;
     if (comb) forget_old_comb_tracks(frame.index);
+    forget_old_held_frames(frame.index);
     if (comb && config.localization.harmonic_srp.onset_floor < 1.0 && past_power.empty()) {
       past_power.emplace_back(static_cast<std::size_t>(frame.bins), 0.0);
     }
@@ -281,6 +345,7 @@ struct AuditionPipeline::Impl {
       if (comb) comb_evidence = comb_bins(frame, u);
       if (!u.voiced) {
         ++stats.rejected_groups;
+        if (hold_back_frames > 0) held[u.track_id].push_back({u, moving});
         continue;
       }
       voiced.push_back(u);
@@ -288,35 +353,20 @@ struct AuditionPipeline::Impl {
                                      : comb   ? localizer->localize(comb_evidence)
                                               : localizer->localize(u.evidence);
       if (loc.n_best.empty()) continue;
-      v1::SoundEvent e;
-      auto* h = e.mutable_header();
-      // Stamped with the capture time of the frame's first sample (the issue: "stamped with the
-      // capture time of its frame"); the node turns it into the master time base.
-      h->set_capture_time_ns(frame.capture_time_ns);
-      h->set_local_capture_time_ns(frame.capture_time_ns);
-      e.set_f0_hz(u.group.f0_hz);
-      for (const auto& g : u.group.harmonics) {
-        auto* p = e.add_peaks();
-        p->set_frequency_hz(g.peak.frequency_hz);
-        p->set_power_db(10.0 * std::log10(std::max(g.peak.power, 1e-30)));
-        p->set_ipd_rad(std::arg(g.peak.left * std::conj(g.peak.right)));
-        p->set_iid_db(10.0 * std::log10(std::max(std::norm(g.peak.left), 1e-30) /
-                                        std::max(std::norm(g.peak.right), 1e-30)));
-        p->set_harmonic_number(static_cast<std::uint32_t>(g.harmonic_number));
+      // The frames this track held back before it passed the gate, oldest first, each with its
+      // own capture time, F0, peaks and power. Their direction is the track's as scored now: the
+      // evidence window (tracks.evidence_window_ms) already sums those frames, and it is one
+      // F0 track, one talker.
+      if (const auto it = held.find(u.track_id); it != held.end()) {
+        for (const HeldFrame& h : it->second) {
+          if (frame.index - h.update.frame_index > hold_back_frames) continue;
+          events.push_back(make_event(h.update, loc, h.moving, group_index++));
+          ++stats.events;
+          ++stats.held_back_events;
+        }
+        held.erase(it);
       }
-      for (const auto& d : loc.n_best) {
-        auto* c = e.add_candidates();
-        c->set_azimuth_deg(d.azimuth_deg);
-        c->set_belief(d.belief);
-      }
-      e.set_group_id(group_index++);
-      e.set_frame_duration_ms(1e3 * config.spectrum.stft.frame_size / format.sample_rate_hz);
-      e.set_power_db(10.0 * std::log10(std::max(u.group.power, 1e-30)));
-      e.set_motor_noise(moving);
-      e.set_track_id(u.track_id);
-      e.set_snr_db(u.snr_db);
-      e.set_onset_time_ns(u.onset_time_ns);
-      events.push_back(std::move(e));
+      events.push_back(make_event(u, loc, moving, group_index++));
       ++stats.events;
     }
     if (comb && config.localization.harmonic_srp.onset_floor < 1.0) remember_power(frame);

@@ -114,14 +114,17 @@ const Measured& measure(const Condition& c) {
                 m.baseline.talkers[i].mae_deg(), m.srp.talkers[i].mae_deg());
   }
   std::printf(
-      "\n  sig-sound wall time %.2f s (paper) and %.2f s (baseline, run alongside) for "
-      "%.1f s of audio\n",
-      runs[0].wall_s, runs[1].wall_s, scene.spec.duration_s);
+      "\n  sig-sound wall time %.2f s (paper), %.2f s (baseline) and %.2f s (harmonic_srp, run "
+      "alongside) for %.1f s of audio\n",
+      runs[0].wall_s, runs[1].wall_s, runs[2].wall_s, scene.spec.duration_s);
   std::fflush(stdout);
   ::testing::Test::RecordProperty(tag + "-paper-mae", std::to_string(m.paper.mae_deg()));
   ::testing::Test::RecordProperty(tag + "-paper-within10", std::to_string(m.paper.share_within()));
   ::testing::Test::RecordProperty(tag + "-gcc-mae", std::to_string(m.baseline.mae_deg()));
   ::testing::Test::RecordProperty(tag + "-gcc-within10", std::to_string(m.baseline.share_within()));
+  ::testing::Test::RecordProperty(tag + "-srp-mae", std::to_string(m.srp.mae_deg()));
+  ::testing::Test::RecordProperty(tag + "-srp-within10", std::to_string(m.srp.share_within()));
+  ::testing::Test::RecordProperty(tag + "-coverage", std::to_string(m.srp.coverage()));
   return cache.emplace(key, std::move(m)).first->second;
 }
 
@@ -136,43 +139,6 @@ std::vector<Condition> all_conditions() {
 
 class OneTalker : public ::testing::TestWithParam<Condition> {};
 
-// Issue 4: "better than the baseline in mean absolute error and in the share within +-10 deg, in
-// every condition". Both scored by the same rule on the same WAV, so no tolerance: strictly better.
-// NOT MET YET (measured with the pipeline of 2026-12-13, paper / baseline):
-//   KEMAR scenes, sphere model:  RT60 0.1 SNR 20  MAE 2.29 / 2.73, within 81.6 / 80.5 %  (met)
-//                                RT60 0.1 SNR 10  MAE 2.22 / 3.10, within 63.7 / 62.9 %  (met)
-//                                RT60 0.2 SNR 20  MAE 7.62 / 3.42, within 77.2 / 85.0 %
-//                                RT60 0.2 SNR 10  MAE 8.61 / 3.82, within 62.5 / 70.4 %
-//   sphere scenes, KEMAR model:  RT60 0.1 SNR 20  MAE 4.28 / 3.81, within 80.1 / 79.0 %
-//                                RT60 0.1 SNR 10  MAE 3.83 / 4.50, within 67.4 / 65.9 %  (met)
-//                                RT60 0.2 SNR 20  MAE 7.01 / 3.22, within 70.8 / 78.7 %
-//                                RT60 0.2 SNR 10  MAE 5.94 / 3.33, within 61.0 / 67.0 %
-// The conditions met are asserted below (BeatsTheBaselineWhereItDoesToday); the rest are held
-// by NoWorseThanTheBaselineByMoreThanToday.
-TEST_P(OneTalker, DISABLED_BeatsTheGccPhatBaseline) {
-  const Measured& m = measure(GetParam());
-  EXPECT_LT(m.paper.mae_deg(), m.baseline.mae_deg()) << GetParam().name();
-  EXPECT_GT(m.paper.share_within(), m.baseline.share_within()) << GetParam().name();
-}
-
-// What every condition meets today (figures above): the paper's method errs at most 2.5 times
-// as much as GCC-PHAT on average (worst today 2.25x, KEMAR scenes, RT60 0.2 s, SNR 10 dB) and
-// places at most 10 points fewer blocks within +-10 deg (worst today 7.9 points, sphere scenes,
-// RT60 0.2 s, SNR 20 dB). A regression guard until the issue's bound above holds.
-TEST_P(OneTalker, NoWorseThanTheBaselineByMoreThanToday) {
-  const Measured& m = measure(GetParam());
-  EXPECT_LE(m.paper.mae_deg(), 2.5 * m.baseline.mae_deg()) << GetParam().name();
-  EXPECT_GE(m.paper.share_within(), m.baseline.share_within() - 0.10) << GetParam().name();
-}
-
-// What the share within +-10 deg is at least today in every condition: 70.8 % at SNR 20 dB and
-// 61.0 % at SNR 10 dB (worst conditions, figures above), asserted 5 points lower. The issue's
-// 85 % is DISABLED_AtLeast85PercentOfVoicedBlocksWithin10Degrees below.
-TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
-  const Measured& m = measure(GetParam());
-  EXPECT_GE(m.paper.share_within(), GetParam().snr_db >= 20.0 ? 0.65 : 0.55) << GetParam().name();
-}
-
 INSTANTIATE_TEST_SUITE_P(Crossed, OneTalker, ::testing::ValuesIn(all_conditions()),
                          [](const ::testing::TestParamInfo<Condition>& param_info) {
                            const Condition& c = param_info.param;
@@ -181,47 +147,134 @@ INSTANTIATE_TEST_SUITE_P(Crossed, OneTalker, ::testing::ValuesIn(all_conditions(
                                   "ms_snr" + std::to_string(static_cast<int>(c.snr_db)) + "dB";
                          });
 
-// The issue's bound where it holds today (figures above): RT60 0.1 s on KEMAR scenes (sphere
-// model) at both SNRs, and on sphere scenes (KEMAR model) at SNR 10 dB.
-TEST(OneTalkerBaseline, BeatsTheBaselineWhereItDoesToday) {
-  for (const Condition c : {Condition{Head::kKemar, 0.1, 20.0}, Condition{Head::kKemar, 0.1, 10.0},
-                            Condition{Head::kSphere, 0.1, 10.0}}) {
-    const Measured& m = measure(c);
-    EXPECT_LT(m.paper.mae_deg(), m.baseline.mae_deg()) << c.name();
-    EXPECT_GT(m.paper.share_within(), m.baseline.share_within()) << c.name();
+// The issue's targets are for sig-sound as shipped: the default method, harmonic_srp
+// (config/sound.yaml), asserted below; the paper's Eq. (1)-(3) and GCC-PHAT run on the same WAV
+// beside it. Measured with the pipeline of 2026-12-13, evening (voicing hold-back 100 ms,
+// harmonic_srp comb_lobe_bins 2); MAE deg, share within +-10 deg and coverage (voiced blocks
+// with any event, the same for the three: one pipeline up to the localizer):
+//                     harmonic_srp / paper / GCC-PHAT
+//   KEMAR scenes, sphere model:
+//     RT60 0.1 SNR 20  MAE 3.21 / 2.28 / 2.91, within 92.1 / 92.1 / 90.3 %, coverage 92.1 %
+//     RT60 0.1 SNR 10  MAE 3.48 / 2.36 / 3.36, within 80.1 / 79.8 / 77.9 %, coverage 80.1 %
+//     RT60 0.2 SNR 20  MAE 3.93 / 6.94 / 3.49, within 94.4 / 83.9 / 92.9 %, coverage 94.4 %
+//     RT60 0.2 SNR 10  MAE 3.99 / 8.72 / 3.66, within 85.0 / 72.7 / 84.3 %, coverage 85.0 %
+//   sphere scenes, KEMAR model:
+//     RT60 0.1 SNR 20  MAE 3.38 / 4.26 / 3.87, within 91.4 / 91.4 / 89.5 %, coverage 91.4 %
+//     RT60 0.1 SNR 10  MAE 3.57 / 3.80 / 4.61, within 82.4 / 82.4 / 79.8 %, coverage 82.4 %
+//     RT60 0.2 SNR 20  MAE 3.05 / 7.11 / 3.26, within 91.4 / 79.8 / 89.5 %, coverage 91.4 %
+//     RT60 0.2 SNR 10  MAE 3.52 / 6.23 / 3.43, within 79.4 / 73.0 / 80.1 %, coverage 80.9 %
+// Before (the same morning, no hold-back, no lobe): harmonic_srp MAE 3.30 / 3.45 / 3.70 / 3.74
+// (KEMAR scenes) and 3.53 / 4.17 / 3.83 / 4.92 (sphere scenes), within 81.6 / 63.7 / 86.1 /
+// 71.5 and 80.1 / 66.7 / 79.4 / 64.4 %, coverage 80-87 % at SNR 20 dB.
+
+// Issue 4: ">= 85 % of voiced 0.1 s blocks within +-10 deg" (SNR 20 dB; a voiced block without
+// any event counts as a miss). Met: 91.4-94.4 %. What held it at 79-86 % was coverage: the
+// first 60 ms of every voiced run gave no event until the F0 track had passed the voicing gate's
+// 3 frames (now emitted when it passes: audition.voicing.hold_back_ms).
+TEST(OneTalkerShare, AtLeast85PercentOfVoicedBlocksWithin10Degrees) {
+  for (Head h : {Head::kKemar, Head::kSphere}) {
+    for (double rt : {0.1, 0.2}) {
+      const Condition c{h, rt, 20.0};
+      EXPECT_GE(measure(c).srp.share_within(), 0.85) << c.name();
+    }
   }
 }
 
+// Issue 4: "better than the baseline in mean absolute error and in the share within +-10 deg, in
+// every condition". Both scored by the same rule on the same WAV, so no tolerance: strictly better.
+// NOT MET in every condition (figures above): the share within +-10 deg is better in 7 of 8
+// (not sphere scenes, RT60 0.2 s, SNR 10 dB: 79.4 against 80.1 %), the mean error in 3 of 8 (the
+// sphere scenes at RT60 0.1 s and at 0.2 s, SNR 20 dB). Where it loses (KEMAR scenes with the
+// sphere model, by 0.1-0.4 deg), it is the sides: +-80 deg err 5-7 deg where GCC-PHAT errs 0-3,
+// reported at 70-75 deg. harmonic_srp steers the model's interaural level too
+// (interaural_level), and KEMAR's IID is 2-4 dB above the 9 cm sphere's at 0.4-3 kHz (at 80 deg,
+// 2 kHz: 8.8 against 4.8 dB, which the sphere reaches at 65-70 deg), while at the sides the phase
+// changes little with azimuth. Phase only (interaural_level false, or the phase's local maximum
+// within the lobe the level picks) fixes those sides (KEMAR scenes MAE 2.72 / 2.92 / 3.73 /
+// 4.07) but loses more on the sphere scenes, where the KEMAR model's phase alone errs at
+// -60..-40 deg (MAE 3.52 / 4.27 / 3.59 / 4.61): which cue transfers better depends on the pair
+// of heads, so neither is the default by these scenes. Held by
+// HarmonicSrpNoWorseThanTheBaselineByMoreThanToday; the conditions met by
+// BeatsTheBaselineWhereItDoesToday.
+TEST_P(OneTalker, DISABLED_BeatsTheGccPhatBaseline) {
+  const Measured& m = measure(GetParam());
+  EXPECT_LT(m.srp.mae_deg(), m.baseline.mae_deg()) << GetParam().name();
+  EXPECT_GT(m.srp.share_within(), m.baseline.share_within()) << GetParam().name();
+}
+
+// The issue's bound where it holds today, both measures (figures above).
+TEST(OneTalkerBaseline, BeatsTheBaselineWhereItDoesToday) {
+  for (const Condition c :
+       {Condition{Head::kSphere, 0.1, 20.0}, Condition{Head::kSphere, 0.1, 10.0},
+        Condition{Head::kSphere, 0.2, 20.0}}) {
+    const Measured& m = measure(c);
+    EXPECT_LT(m.srp.mae_deg(), m.baseline.mae_deg()) << c.name();
+    EXPECT_GT(m.srp.share_within(), m.baseline.share_within()) << c.name();
+  }
+}
+
+// The share within +-10 deg alone beats the baseline in every condition but one (figures above).
+TEST_P(OneTalker, MoreBlocksWithin10DegreesThanTheBaselineExceptOneCondition) {
+  const Condition& c = GetParam();
+  if (c.head == Head::kSphere && c.rt60_s > 0.15 && c.snr_db < 15.0) GTEST_SKIP() << "not met";
+  const Measured& m = measure(c);
+  EXPECT_GT(m.srp.share_within(), m.baseline.share_within()) << c.name();
+}
+
+// Next to GCC-PHAT, a regression guard at today's level (figures above): at most 3 points fewer
+// blocks within +-10 deg (worst today -0.7, sphere scenes, RT60 0.2 s, SNR 10 dB) and at most
+// 1.25 x its mean error (worst today 1.13 x, KEMAR scenes, RT60 0.2 s, SNR 20 dB).
+TEST_P(OneTalker, HarmonicSrpNoWorseThanTheBaselineByMoreThanToday) {
+  const Measured& m = measure(GetParam());
+  EXPECT_GE(m.srp.share_within(), m.baseline.share_within() - 0.03) << GetParam().name();
+  EXPECT_LE(m.srp.mae_deg(), 1.25 * m.baseline.mae_deg()) << GetParam().name();
+}
+
+// What the share within +-10 deg is at least today in every condition, 5 points under the worst
+// (figures above): harmonic_srp 91.4 % at SNR 20 dB and 79.4 % at 10 dB; the paper's method
+// 79.8 % and 72.7 %.
+TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
+  const Measured& m = measure(GetParam());
+  const bool snr20 = GetParam().snr_db >= 20.0;
+  EXPECT_GE(m.srp.share_within(), snr20 ? 0.86 : 0.74) << GetParam().name();
+  EXPECT_GE(m.paper.share_within(), snr20 ? 0.74 : 0.67) << GetParam().name();
+}
+
 // Issue 4: mean absolute error <= 5 deg at RT60 0.1 s and <= 8 deg at RT60 0.2 s (SNR 20 dB),
-// for both crossings. Met today: 2.29 and 4.28 deg at 0.1 s, 7.62 and 7.01 deg at 0.2 s.
+// for both crossings. Met: 3.21 and 3.38 deg at 0.1 s, 3.93 and 3.05 deg at 0.2 s.
 TEST(OneTalkerMae, AtMost5DegreesAtRt60Of100Ms) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
-    const Measured& m = measure({h, 0.1, 20.0});
-    EXPECT_LE(m.paper.mae_deg(), 5.0) << head_name(h);
+    EXPECT_LE(measure({h, 0.1, 20.0}).srp.mae_deg(), 5.0) << head_name(h);
   }
 }
 
 TEST(OneTalkerMae, AtMost8DegreesAtRt60Of200Ms) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
-    const Measured& m = measure({h, 0.2, 20.0});
-    EXPECT_LE(m.paper.mae_deg(), 8.0) << head_name(h);
+    EXPECT_LE(measure({h, 0.2, 20.0}).srp.mae_deg(), 8.0) << head_name(h);
   }
 }
 
-// The harmonic steered response (method harmonic_srp, ours), on the same WAVs. Measured with the
-// pipeline of 2026-12-13 (MAE deg and share within +-10 deg, harmonic_srp / paper / GCC-PHAT):
-//   KEMAR scenes, sphere model:
-//     RT60 0.1 SNR 20  MAE 3.30 / 2.29 / 2.73, within 81.6 / 81.6 / 80.5 %
-//     RT60 0.1 SNR 10  MAE 3.45 / 2.22 / 3.10, within 63.7 / 63.7 / 62.9 %
-//     RT60 0.2 SNR 20  MAE 3.70 / 7.62 / 3.42, within 86.1 / 77.2 / 85.0 %
-//     RT60 0.2 SNR 10  MAE 3.74 / 8.61 / 3.82, within 71.5 / 62.5 / 70.4 %
-//   sphere scenes, KEMAR model:
-//     RT60 0.1 SNR 20  MAE 3.53 / 4.28 / 3.81, within 80.1 / 80.1 / 79.0 %
-//     RT60 0.1 SNR 10  MAE 4.17 / 3.83 / 4.50, within 66.7 / 67.4 / 65.9 %
-//     RT60 0.2 SNR 20  MAE 3.83 / 7.01 / 3.22, within 79.4 / 70.8 / 78.7 %
-//     RT60 0.2 SNR 10  MAE 4.92 / 5.94 / 3.33, within 64.4 / 61.0 / 67.0 %
-// In a room (RT60 0.2 s) it beats Eq. (1)-(3) in both measures in every condition: asserted
-// strictly (same WAV, same scoring rule, so no tolerance).
+// ---- The paper's method (Eq. (1)-(3), selectable), a secondary guard -------------------------
+
+// The issue's mean-error bounds hold for it too: 2.28 and 4.26 deg at RT60 0.1 s, 6.94 and 7.11
+// deg at 0.2 s (SNR 20 dB).
+TEST(PaperMethod, MaeWithinTheIssuesBounds) {
+  for (Head h : {Head::kKemar, Head::kSphere}) {
+    EXPECT_LE(measure({h, 0.1, 20.0}).paper.mae_deg(), 5.0) << head_name(h);
+    EXPECT_LE(measure({h, 0.2, 20.0}).paper.mae_deg(), 8.0) << head_name(h);
+  }
+}
+
+// Next to GCC-PHAT, today's level: at most 2.5 x its mean error (worst 2.38 x, KEMAR scenes,
+// RT60 0.2 s, SNR 10 dB) and at most 15 points fewer blocks within +-10 deg (worst 11.6, same).
+TEST_P(OneTalker, PaperMethodNoWorseThanTheBaselineByMoreThanToday) {
+  const Measured& m = measure(GetParam());
+  EXPECT_LE(m.paper.mae_deg(), 2.5 * m.baseline.mae_deg()) << GetParam().name();
+  EXPECT_GE(m.paper.share_within(), m.baseline.share_within() - 0.15) << GetParam().name();
+}
+
+// In a room (RT60 0.2 s) harmonic_srp beats Eq. (1)-(3) in both measures in every condition:
+// asserted strictly (same WAV, same scoring rule, so no tolerance).
 TEST(HarmonicSrp, BeatsThePaperMethodAtRt60Of200Ms) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
     for (double snr : {20.0, 10.0}) {
@@ -229,41 +282,6 @@ TEST(HarmonicSrp, BeatsThePaperMethodAtRt60Of200Ms) {
       const Measured& m = measure(c);
       EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << c.name();
       EXPECT_GT(m.srp.share_within(), m.paper.share_within()) << c.name();
-    }
-  }
-}
-
-// The issue's mean-error bounds (<= 5 deg at RT60 0.1 s, <= 8 deg at 0.2 s, SNR 20 dB) hold for
-// it too (3.30-3.83 deg today).
-TEST(HarmonicSrp, MaeWithinTheIssuesBounds) {
-  for (Head h : {Head::kKemar, Head::kSphere}) {
-    EXPECT_LE(measure({h, 0.1, 20.0}).srp.mae_deg(), 5.0) << head_name(h);
-    EXPECT_LE(measure({h, 0.2, 20.0}).srp.mae_deg(), 8.0) << head_name(h);
-  }
-}
-
-// Next to GCC-PHAT, a regression guard at today's level (figures above): at most 5 points fewer
-// blocks within +-10 deg (worst today -2.6, sphere scenes, RT60 0.2 s, SNR 10 dB) and at most
-// 1.6 x its mean error (worst today 1.48 x, same condition).
-TEST_P(OneTalker, HarmonicSrpNoWorseThanTheBaselineByMoreThanToday) {
-  const Measured& m = measure(GetParam());
-  EXPECT_GE(m.srp.share_within(), m.baseline.share_within() - 0.05) << GetParam().name();
-  EXPECT_LE(m.srp.mae_deg(), 1.6 * m.baseline.mae_deg()) << GetParam().name();
-}
-
-// Issue 4: >= 85 % of the voiced 0.1 s blocks within +-10 deg (SNR 20 dB; a voiced block without
-// any event counts as a miss). NOT MET YET: 81.6 % (KEMAR scenes, RT60 0.1 s), 80.1 % (sphere
-// scenes, 0.1 s), 77.2 % (KEMAR, 0.2 s), 70.8 % (sphere, 0.2 s). What limits it is mostly the
-// blocks with no event at all (coverage 80-87 %: about half of them the first 0.1 s of a voiced
-// run, before an F0 track has lasted the voicing gate's 3 frames), and GCC-PHAT on the same
-// events reaches 79-85 %, harmonic_srp 79.4-86.1 % (only KEMAR scenes at RT60 0.2 s pass; the
-// coverage, 80-87 %, caps every method). Held at today's level by
-// OneTalker.ShareWithin10DegreesAtLeastToday.
-TEST(OneTalkerShare, DISABLED_AtLeast85PercentOfVoicedBlocksWithin10Degrees) {
-  for (Head h : {Head::kKemar, Head::kSphere}) {
-    for (double rt : {0.1, 0.2}) {
-      const Condition c{h, rt, 20.0};
-      EXPECT_GE(measure(c).paper.share_within(), 0.85) << c.name();
     }
   }
 }

@@ -124,24 +124,29 @@ const Measured& measure(const Condition& c) {
 
 class TwoTalkers : public ::testing::TestWithParam<Condition> {};
 
-// Issue 4: "both reported in >= 70 % of cycles where both speak". The scene must give the test
-// something to count: the voicing rule finds blocks where both are voiced (over a second of them).
-// NOT MET YET (pipeline of 2026-12-13; paper's method / GCC-PHAT on the same events):
-//   KEMAR scenes, sphere model:  SNR 20 dB 10.0 / 12.5 %, SNR 10 dB 2.5 / 10.0 %
-//   sphere scenes, KEMAR model:  SNR 20 dB 17.5 / 10.0 %, SNR 10 dB 6.2 / 7.5 %
-// of 80 blocks where both are voiced. The limit is that few blocks have an event for each talker
-// (per talker coverage 19-81 %, both at once far less); the paper's method also misplaces more
-// of those it has (MAE 8-12 deg against GCC-PHAT's 3-4 deg). Held by BothReportedAtLeastToday.
+// Issue 4: "both reported in >= 70 % of cycles where both speak", for sig-sound as shipped (the
+// default method, harmonic_srp). The scene must give the test something to count: the voicing
+// rule finds blocks where both are voiced (over a second of them).
+// NOT MET YET (pipeline of 2026-12-13 evening, with the voicing hold-back; harmonic_srp / paper /
+// GCC-PHAT on the same events, of 80 blocks where both are voiced):
+//   KEMAR scenes, sphere model:  SNR 20 dB 30.0 / 16.2 / 18.8 %, SNR 10 dB 17.5 / 6.2 / 13.8 %
+//   sphere scenes, KEMAR model:  SNR 20 dB 33.8 / 25.0 / 15.0 %, SNR 10 dB 20.0 / 10.0 / 11.2 %
+// (the same morning, without the hold-back: harmonic_srp 21.2 / 10.0 / 20.0 / 8.8 %). The limit
+// is still coverage: the talkers have an event in 47-62 % of their voiced blocks (pooled; one
+// talker alone: 80-94 %), both at once far less; the pair (-50, +10) is nearly never both reported
+// (the woman at -50 deg is placed within +-10 deg in 12-22 % of her blocks). Held by
+// BothReportedAtLeastToday and HarmonicSrpErrsLessThanThePaperMethod.
 TEST_P(TwoTalkers, DISABLED_BothReportedInAtLeast70PercentOfBlocksWhereBothSpeak) {
   const Measured& m = measure(GetParam());
-  ASSERT_GE(m.paper.both_voiced_blocks, 10U);
-  EXPECT_GE(m.paper.share_all_reported(), 0.70) << GetParam().name();
+  ASSERT_GE(m.srp.both_voiced_blocks, 10U);
+  EXPECT_GE(m.srp.share_all_reported(), 0.70) << GetParam().name();
 }
 
-// What it meets today (figures above), a regression guard: both talkers are placed within
-// +-10 deg in the same 0.1 s block at least sometimes (>= 5 % at SNR 20 dB, >= 2 % at 10 dB: a
-// pipeline that gave one group per frame would score 0), and each talker alone is placed within
-// +-10 deg in at least 10 % of its voiced blocks (today 12-65 %).
+// The paper's method (selectable, a secondary guard) at what it meets today (figures above): both
+// talkers are placed within +-10 deg in the same 0.1 s block at least sometimes (>= 5 % at SNR
+// 20 dB, >= 2 % at 10 dB, today 16.2-25.0 and 6.2-10.0 %: a pipeline that gave one group per
+// frame would score 0), and each talker alone is placed within +-10 deg in at least 10 % of its
+// voiced blocks (today 17-70 %).
 TEST_P(TwoTalkers, BothReportedAtLeastToday) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.paper.both_voiced_blocks, 10U);
@@ -151,18 +156,18 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
     EXPECT_GE(m.paper.talkers[k].share_within(), 0.10) << GetParam().name() << ", talker " << k;
 }
 
-// The harmonic steered response (method harmonic_srp, ours) on the same events, measured with the
-// pipeline of 2026-12-13 (harmonic_srp / paper / GCC-PHAT; MAE deg, both reported of 80 blocks):
-//   KEMAR scenes, sphere model:  SNR 20 dB MAE 6.6 / 12.2 / 3.6, both 21.2 / 10.0 / 12.5 %
-//                                SNR 10 dB MAE 5.6 / 10.2 / 3.9, both 10.0 /  2.5 / 10.0 %
-//   sphere scenes, KEMAR model:  SNR 20 dB MAE 4.8 /  8.1 / 3.2, both 20.0 / 17.5 / 10.0 %
-//                                SNR 10 dB MAE 6.7 /  9.5 / 3.1, both  8.8 /  6.2 /  7.5 %
-// It places the talkers better than Eq. (1)-(3) in every condition (same events, same rule: no
-// tolerance); the "both" shares differ by a few blocks only and are not asserted.
+// The harmonic steered response (method harmonic_srp, the default) on the same events, measured
+// with the pipeline of 2026-12-13 evening (harmonic_srp / paper / GCC-PHAT; MAE deg):
+//   KEMAR scenes, sphere model:  SNR 20 dB MAE 4.9 / 10.3 / 3.5, SNR 10 dB 5.3 / 9.6 / 4.0
+//   sphere scenes, KEMAR model:  SNR 20 dB MAE 4.7 /  8.1 / 3.0, SNR 10 dB 5.1 / 7.6 / 3.1
+// (both reported: figures above). It places the talkers better than Eq. (1)-(3) in every
+// condition (same events, same rule: no tolerance), and both talkers are reported at least at
+// today's level less a few blocks: >= 25 % at SNR 20 dB (today 30.0 and 33.8 %), >= 14 % at
+// 10 dB (today 17.5 and 20.0 %; 80 blocks, so 3 blocks of slack).
 TEST_P(TwoTalkers, HarmonicSrpErrsLessThanThePaperMethod) {
   const Measured& m = measure(GetParam());
   EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << GetParam().name();
-  EXPECT_GE(m.srp.share_all_reported(), GetParam().snr_db >= 20.0 ? 0.05 : 0.02)
+  EXPECT_GE(m.srp.share_all_reported(), GetParam().snr_db >= 20.0 ? 0.25 : 0.14)
       << GetParam().name();
 }
 

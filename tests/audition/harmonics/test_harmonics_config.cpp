@@ -44,6 +44,7 @@ audition:
     min_snr_db: 12
     onset_min_rise_db: 3
     onset_frames: 3
+    hold_back_ms: 100
   separation:
     half_width_bins: 2
 )";
@@ -75,6 +76,7 @@ TEST(HarmonicsConfig, TheProposedBlockHoldsTheDefaultsAndEveryKeyIsRead) {
   EXPECT_EQ(c.voicing.min_snr_db, d.voicing.min_snr_db);
   EXPECT_EQ(c.voicing.onset_min_rise_db, d.voicing.onset_min_rise_db);
   EXPECT_EQ(c.voicing.onset_frames, d.voicing.onset_frames);
+  EXPECT_EQ(c.voicing.hold_back_ms, d.voicing.hold_back_ms);
   EXPECT_EQ(c.separation.half_width_bins, d.separation.half_width_bins);
 }
 
@@ -109,6 +111,8 @@ TEST(HarmonicsConfig, BadValuesAreErrorsAtTheirKey) {
             "audition.tracks.continuity_tolerance");
   EXPECT_EQ(error_of("audition:\n  voicing:\n    min_track_frames: 0\n").key(),
             "audition.voicing.min_track_frames");
+  EXPECT_EQ(error_of("audition:\n  voicing:\n    hold_back_ms: -30\n").key(),
+            "audition.voicing.hold_back_ms");
   EXPECT_EQ(error_of("audition:\n  separation:\n    half_width_bins: -1\n").key(),
             "audition.separation.half_width_bins");
 }

@@ -26,7 +26,7 @@ TEST(LocalizationConfig, SoundYamlHasThePapersNumbers) {
   // the rigid sphere; the papers' Eq. (1)-(3) and epipolar geometry stay selectable.
   EXPECT_EQ(cfg.method, LocalizationMethod::kHarmonicSrp);
   EXPECT_EQ(cfg.head.kind, HeadModelKind::kSphere);
-  EXPECT_EQ(cfg.azimuth.azimuths_deg().size(), 37U);   // every 5 deg in +-90
+  EXPECT_EQ(cfg.azimuth.azimuths_deg().size(), 37U);  // every 5 deg in +-90
   EXPECT_EQ(cfg.azimuth.azimuths_deg().front(), -90.0);
   EXPECT_EQ(cfg.azimuth.azimuths_deg().back(), 90.0);
   EXPECT_EQ(cfg.ipd_max_hz, 1500.0);  // paper 2
@@ -89,7 +89,8 @@ TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
       "  localization:\n"
       "    method: harmonic_srp\n"
       "    harmonic_srp: {min_hz: 100, max_hz: 3500, weighting: equal, coherence_exponent: 1,\n"
-      "                   evidence: peaks, comb_search_bins: 2, interaural_level: false}\n");
+      "                   evidence: peaks, comb_search_bins: 2, comb_lobe_bins: 3,\n"
+      "                   interaural_level: false}\n");
   const LocalizationConfig cfg = load_localization_config(doc.root().section("audition"));
   doc.check_all_keys_used();
   EXPECT_EQ(cfg.method, LocalizationMethod::kHarmonicSrp);
@@ -99,6 +100,7 @@ TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
   EXPECT_EQ(cfg.harmonic_srp.coherence_exponent, 1.0);
   EXPECT_FALSE(cfg.harmonic_srp.comb);
   EXPECT_EQ(cfg.harmonic_srp.comb_search_bins, 2);
+  EXPECT_EQ(cfg.harmonic_srp.comb_lobe_bins, 3);
   EXPECT_FALSE(cfg.harmonic_srp.interaural_level);
   EXPECT_EQ(cfg.max_frequency_hz(), 3500.0);  // the head model's tables must reach it
   const auto bad = config::load_config_string(

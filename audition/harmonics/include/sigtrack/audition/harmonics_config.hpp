@@ -67,6 +67,13 @@ struct VoicingConfig {
   // onset_frames frames (power over the same bins peaks.onset_lookback_ms earlier) >= 3 dB.
   double onset_min_rise_db = 3.0;
   int onset_frames = 3;
+  // Hold-back (ours): a track's frames before it passes the gate are kept, and when it passes,
+  // those no older than this are emitted too, each stamped with its own frame's capture time.
+  // Without it the first min_track_frames - 1 frames of every voiced run (60 ms at 30 ms cycles)
+  // never give an event. Bounded because such an event reaches the association late: 100 ms
+  // (3 frames at 30 ms cycles) stays well inside its 200 ms delay window (paper 2 3.5), so it
+  // still lands in capture order there. 0 = the frames before the gate are dropped.
+  double hold_back_ms = 100.0;
 };
 
 struct SeparationConfig {
@@ -89,8 +96,8 @@ void validate(const HarmonicsConfig& config);
 // min_harmonics, max_harmonic_number, max_subharmonic, missing_harmonic_penalty, prior_bonus,
 // prior_tolerance, min_score, max_lowest_harmonic, min_f0_separation, max_groups},
 // tracks.{continuity_tolerance, max_gap_frames, evidence_window_ms}, voicing.{min_track_frames,
-// min_snr_db, onset_min_rise_db, onset_frames}, separation.{half_width_bins}. Absent keys keep
-// the defaults. Throws config::ConfigError at the offending key.
+// min_snr_db, onset_min_rise_db, onset_frames, hold_back_ms}, separation.{half_width_bins}. Absent
+// keys keep the defaults. Throws config::ConfigError at the offending key.
 HarmonicsConfig load_harmonics_config(const config::Section& audition);
 
 }  // namespace sigtrack::audition

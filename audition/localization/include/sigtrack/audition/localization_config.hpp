@@ -38,6 +38,10 @@ struct HarmonicSrpConfig {
   // F0 track; peaks = only the harmonics the peak picker found (HarmonicEvidence).
   bool comb = true;
   int comb_search_bins = 1;
+  // Each harmonic's cross-spectrum sums its bin and the +-comb_lobe_bins around it (comb only):
+  // a steady partial has one interaural phase across its window's main lobe (Hann: +-2 bins), so
+  // the lobe's bins add its energy against the noise and the room, not another direction.
+  int comb_lobe_bins = 2;
   // Steer the head model's interaural level as well as its phase (the two-ear steering vector
   // a = (10^(IID/40) e^(j IPD/2), 10^(-IID/40) e^(-j IPD/2)) against each harmonic's 2 x 2
   // spectral matrix), or the phase only (the phase transform).

@@ -56,7 +56,8 @@ struct AuditionStats {
   std::uint64_t groups = 0;           // harmonic groups found
   std::uint64_t rejected_groups = 0;  // not voiced speech (gate)
   std::uint64_t events = 0;
-  std::uint64_t motor_frames = 0;  // frames captured while the body turned
+  std::uint64_t held_back_events = 0;  // of those, frames a track held back (voicing.hold_back_ms)
+  std::uint64_t motor_frames = 0;      // frames captured while the body turned
 };
 
 class AuditionPipeline {
