@@ -48,14 +48,14 @@ association:
     reliability_age_ms: 1000         # ours: "the most reliable candidate": older streams, up to 1 s
     # Ours: two ears hear a sound at body azimuth t and at its mirror +-180 - t alike. While the
     # body turns, the two world tracks differ (the wrong one runs at twice the turn's speed past a
-    # still source); the one a walker explains better wins by decision_margin (types.hpp).
+    # still source); the one a walker explains better wins by decision_margin (types.hpp). A track
+    # puts each event on its candidate nearer the track, so a source carried across +-90 stays on it.
     front_back:
       resolve: true
       window_ms: 3000              # ours: the papers' 3 s (de-association): a whole turn and its ends
       min_yaw_span_deg: 10         # ours: two 5-degree grid steps of turning in the window
       direction_sd_deg: 5          # ours: the papers' +-10 degree for sound as two sd
       walker_speed_sd_deg_s: 20    # ours: 0.7 m/s across the line of sight at 2 m
-      side_line_margin_deg: 10     # ours: heard within 10 degree of +-90: the test starts afresh
       decision_margin: 9           # ours: a likelihood ratio of e^4.5 (about 90:1)
 
   # Two streams are associated when close "for more than 50% of the 1 sec period".
@@ -66,6 +66,14 @@ association:
     face_stereo_max_distance_m: 0.10        # paper 2: Face - Stereo Vision, 10 cm
     stereo_sound_max_azimuth_diff_deg: 10   # paper 2: Stereo Vision - Sound, +-10 degree
     check_location_on_name_association: true  # ours: no name association across > 30 degrees
+    # Ours: a young stream within the gate of an older one it may be associated with is published
+    # as joining it (joining_id: the same person, not a second one) while the 50 %-of-1 s rule
+    # accumulates, for at most window_ms from its first such tick; then it is its own track again.
+    publish_joining: true
+    # Ours: a new track named by the face an ended track carried up to this long ago takes the
+    # ended track's id (re-identification of a person who was silent and out of sight; 0: off).
+    identity_memory_ms: 60000
+    identity_min_vote_ratio: 2     # ours: a face names a track when its name has 2x the runner-up's votes
 
   # Paper 1: deassociated when one side "has not been found for more than 3 sec", or when the
   # directions differ by "more than 30 degree for 3 sec".

@@ -61,10 +61,15 @@ std::vector<Hypothesis> hypotheses_from_snapshot(const v1::StreamSnapshot& snaps
   for (const auto& s : snapshot.streams())
     if (s.kind() == v1::STREAM_ASSOCIATION && s.state() != v1::STREAM_ENDED)
       members.insert(s.member_ids().begin(), s.member_ids().end());
+  std::set<std::uint64_t> live;
+  for (const auto& s : snapshot.streams())
+    if (s.state() != v1::STREAM_ENDED) live.insert(s.id());
   std::vector<Hypothesis> out;
   for (const auto& s : snapshot.streams()) {
     if (s.state() == v1::STREAM_ENDED) continue;
     if (s.kind() != v1::STREAM_ASSOCIATION && members.contains(s.id())) continue;
+    // A stream joining another (sig-association's joining_id) is that person, not another one.
+    if (s.joining_id() != 0 && live.contains(s.joining_id())) continue;
     // A speaker stream on its own says who talks, not where (paper 2 §3.3: one speaker at a
     // time, no direction): it is no located hypothesis, so it is neither a match nor a false
     // positive. Inside an association stream it counts through the association's position.

@@ -74,8 +74,6 @@ AssociationSettings load_association_settings(const config::Section& a) {
           fb->get_in_range<double>("direction_sd_deg", f.front_back_direction_sd_deg, 0.01, 90.0);
       f.front_back_walker_speed_sd_deg_s = fb->get_in_range<double>(
           "walker_speed_sd_deg_s", f.front_back_walker_speed_sd_deg_s, 0.01, 1000.0);
-      f.front_back_side_line_margin_deg = fb->get_in_range<double>(
-          "side_line_margin_deg", f.front_back_side_line_margin_deg, 0.0, 90.0);
       f.front_back_decision_margin =
           fb->get_in_range<double>("decision_margin", f.front_back_decision_margin, 0.0, 1e6);
     }
@@ -95,6 +93,11 @@ AssociationSettings load_association_settings(const config::Section& a) {
         "stereo_sound_max_azimuth_diff_deg", r.stereo_sound_max_azimuth_diff_deg, 0.0, 180.0);
     r.check_location_on_name_association =
         ar->get<bool>("check_location_on_name_association", r.check_location_on_name_association);
+    r.publish_joining = ar->get<bool>("publish_joining", r.publish_joining);
+    r.identity_memory_ms =
+        ar->get_in_range<double>("identity_memory_ms", r.identity_memory_ms, 0.0, 8.64e7);
+    r.identity_min_vote_ratio =
+        ar->get_in_range<double>("identity_min_vote_ratio", r.identity_min_vote_ratio, 1.0, 1e6);
   }
   if (const auto de = a.optional_section("deassociation")) {
     d.missing_ms = de->get_in_range<double>("missing_ms", d.missing_ms, 0.0, 6e5);

@@ -102,10 +102,6 @@ void Stream::add(const Observation& o) {
     while (points_.size() > 1 && points_.front().t_ns < keep_from) points_.pop_front();
     refit();
     if (modality_ == Modality::kSound && settings_->resolve_front_back) {
-      // Near the side line the two candidates meet, and a source may pass there from one side to
-      // the other (a turn brings a talker behind round to the front): the test starts afresh.
-      if (std::abs(o.body_azimuth_deg) >= 90.0 - settings_->front_back_side_line_margin_deg)
-        sides_.clear();
       sides_.push_back(SidePoint{o.time_ns, o.body_azimuth_deg, o.body_yaw_deg});
       const Nanos side_from = last_event_ns_ - ms_to_ns(settings_->front_back_window_ms);
       while (sides_.size() > 1 && sides_.front().t_ns < side_from) sides_.pop_front();
@@ -122,7 +118,10 @@ double Stream::world_azimuth_for(const Observation& o) const {
   const double back =
       wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, true));
   if (points_.empty()) return behind_ ? back : front;
-  const double predicted = position_at(o.time_ns).azimuth_deg;
+  // The candidate on the track the stream follows over the front-back window; without one yet,
+  // the one nearer its line.
+  const double predicted =
+      side_line_.valid() ? side_line_.at(o.time_ns) : position_at(o.time_ns).azimuth_deg;
   return azimuth_distance_deg(back, predicted) < azimuth_distance_deg(front, predicted) ? back
                                                                                         : front;
 }
@@ -155,39 +154,119 @@ double walker_track_cost(const std::vector<double>& t_s, const std::vector<doubl
 }
 }  // namespace
 
+Stream::SideFit Stream::fit_picks(std::vector<char> pick) const {
+  // The walker's MAP line through the picked candidates (see walker_track_cost), unwrapped
+  // against the previous point; times in seconds from the last point.
+  SideFit fit;
+  fit.pick = std::move(pick);
+  std::vector<double> t_s, w;
+  t_s.reserve(sides_.size());
+  w.reserve(sides_.size());
+  for (std::size_t k = 0; k < sides_.size(); ++k) {
+    const auto& p = sides_[k];
+    const double c = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, fit.pick[k] != 0);
+    t_s.push_back(static_cast<double>(p.t_ns - sides_.back().t_ns) * 1e-9);
+    w.push_back(w.empty() ? c : w.back() + wrap_azimuth_deg(c - w.back()));
+  }
+  const double sd = settings_->front_back_direction_sd_deg;
+  const double speed_sd = settings_->front_back_walker_speed_sd_deg_s;
+  fit.cost = walker_track_cost(t_s, w, sd, speed_sd);
+  double mt = 0, mw = 0, stt = 0, stw = 0;
+  for (std::size_t k = 0; k < t_s.size(); ++k) {
+    mt += t_s[k];
+    mw += w[k];
+  }
+  mt /= static_cast<double>(t_s.size());
+  mw /= static_cast<double>(t_s.size());
+  for (std::size_t k = 0; k < t_s.size(); ++k) {
+    stt += (t_s[k] - mt) * (t_s[k] - mt);
+    stw += (t_s[k] - mt) * (w[k] - mw);
+  }
+  fit.line.t0_ns = sides_.back().t_ns;
+  fit.line.slope_deg_s = stw / (stt + sd * sd / (speed_sd * speed_sd));
+  fit.line.a_deg = mw - fit.line.slope_deg_s * mt;
+  return fit;
+}
+
+Stream::SideFit Stream::refine(SideFit fit) const {
+  // Each event on the candidate nearer the line, the line again through them, until it settles
+  // (a few rounds: the two candidates of an event are far apart except near the side line).
+  constexpr int kRounds = 4;
+  for (int round = 0; round < kRounds; ++round) {
+    std::vector<char> pick(sides_.size());
+    for (std::size_t k = 0; k < sides_.size(); ++k) {
+      const auto& p = sides_[k];
+      const double l = fit.line.at(p.t_ns);
+      const double front = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false);
+      const double back = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true);
+      pick[k] = azimuth_distance_deg(back, l) < azimuth_distance_deg(front, l) ? 1 : 0;
+    }
+    if (pick == fit.pick) break;
+    fit = fit_picks(std::move(pick));
+  }
+  return fit;
+}
+
 void Stream::resolve_front_back() {
   // Two tracks explain the same (θ, ψ): the source in front at ψ + θ, or behind at ψ ± 180° − θ.
   // For a still source the wrong one moves at twice the turn's speed (in front θ = φ − ψ, so its
   // mirror's world track is 2ψ − φ ± 180°); for a walker it bends wherever the turn does. The
   // track a walker explains better — little speed, a straight line — wins, by a margin.
-  if (sides_.size() < 3) return;
+  // A track is a line in world azimuth with each event on its nearer candidate, so a source that
+  // the turn carries across the side line (±90°, where the candidates meet) stays on one track:
+  // its events change sides there, the track does not.
+  if (sides_.size() < 3) {
+    side_line_ = Line{};
+    return;
+  }
+  // The hypothesis the stream follows, carried on from the last event (or from its side).
+  SideFit current = side_line_.valid()
+                        ? refine(SideFit{side_line_, 0.0, {}})
+                        : refine(fit_picks(std::vector<char>(sides_.size(), behind_ ? 1 : 0)));
+  side_line_ = current.line;
   double yaw_lo = sides_.front().body_yaw_deg, yaw_hi = yaw_lo;
   for (const auto& p : sides_) {
     yaw_lo = std::min(yaw_lo, p.body_yaw_deg);
     yaw_hi = std::max(yaw_hi, p.body_yaw_deg);
   }
   if (yaw_hi - yaw_lo < settings_->front_back_min_yaw_span_deg) return;
-  std::vector<double> t_s, front, back;
-  t_s.reserve(sides_.size());
-  front.reserve(sides_.size());
-  back.reserve(sides_.size());
-  for (const auto& p : sides_) {
-    t_s.push_back(static_cast<double>(p.t_ns - sides_.back().t_ns) * 1e-9);
-    const double f = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false);
-    const double b = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true);
-    // Unwrapped against the previous point of the same track.
-    front.push_back(front.empty() ? f : front.back() + wrap_azimuth_deg(f - front.back()));
-    back.push_back(back.empty() ? b : back.back() + wrap_azimuth_deg(b - back.back()));
+  // The other hypotheses, each settled from its own start: every event on its other candidate;
+  // all in front; all behind (the nearer-candidate rounds may carry one start into the current
+  // track's basin; another start then still finds the other track). The best one that differs.
+  std::vector<char> other(current.pick.size());
+  for (std::size_t k = 0; k < other.size(); ++k) other[k] = current.pick[k] ? 0 : 1;
+  SideFit alternative;
+  bool found = false;
+  for (auto start : {std::move(other), std::vector<char>(sides_.size(), 0),
+                     std::vector<char>(sides_.size(), 1)}) {
+    SideFit f = refine(fit_picks(std::move(start)));
+    if (f.pick == current.pick || (found && f.cost >= alternative.cost)) continue;
+    alternative = std::move(f);
+    found = true;
   }
-  const double sd = settings_->front_back_direction_sd_deg;
-  const double speed_sd = settings_->front_back_walker_speed_sd_deg_s;
-  const double cost_front = walker_track_cost(t_s, front, sd, speed_sd);
-  const double cost_back = walker_track_cost(t_s, back, sd, speed_sd);
-  const double margin = settings_->front_back_decision_margin;
-  if (!behind_ && !seen_in_front_ && cost_back + margin < cost_front)
-    move_to_side(true);
-  else if (behind_ && cost_front + margin < cost_back)
-    move_to_side(false);
+  if (!found) return;
+  const bool ends_behind = alternative.pick.back() != 0;
+  if (alternative.cost + settings_->front_back_decision_margin < current.cost &&
+      !(ends_behind && seen_in_front_))
+    adopt(alternative);
+}
+
+void Stream::adopt(const SideFit& fit) {
+  side_line_ = fit.line;
+  // Re-place the kept points on the candidates nearer the adopted track and fit the line again.
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    auto& p = points_[i];
+    const double l = side_line_.at(p.t_ns);
+    const double front =
+        wrap_azimuth_deg(candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false));
+    const double back =
+        wrap_azimuth_deg(candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true));
+    double az = azimuth_distance_deg(back, l) < azimuth_distance_deg(front, l) ? back : front;
+    if (i > 0) az = points_[i - 1].azimuth_deg + wrap_azimuth_deg(az - points_[i - 1].azimuth_deg);
+    p.azimuth_deg = az;
+  }
+  behind_ = fit.pick.back() != 0;
+  refit();
 }
 
 void Stream::set_seen_in_front(bool seen) {
@@ -196,7 +275,8 @@ void Stream::set_seen_in_front(bool seen) {
 }
 
 void Stream::move_to_side(bool behind) {
-  // Re-place the kept points on the other candidate and fit the line again.
+  // Re-place the kept points on the other candidate and fit the line again; the front-back test
+  // starts again from this side.
   for (std::size_t i = 0; i < points_.size(); ++i) {
     auto& p = points_[i];
     double az = wrap_azimuth_deg(candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, behind));
@@ -204,6 +284,7 @@ void Stream::move_to_side(bool behind) {
     p.azimuth_deg = az;
   }
   behind_ = behind;
+  side_line_ = Line{};
   refit();
 }
 
@@ -252,7 +333,13 @@ void Stream::refit() {
     double so = 0, sto = 0, prev = 0;
     bool first = true;
     for (const auto& p : points_) {
-      double az = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, !behind_);
+      // Each point's other candidate (points may sit on different sides: a crossing).
+      const double front = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false);
+      const double back = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true);
+      double az =
+          azimuth_distance_deg(front, p.azimuth_deg) <= azimuth_distance_deg(back, p.azimuth_deg)
+              ? back
+              : front;
       if (!first) az = prev + wrap_azimuth_deg(az - prev);
       first = false;
       prev = az;
@@ -305,6 +392,11 @@ double Stream::sound_azimuth_mismatch_deg(const Observation& o) const {
   if (const Position other = other_side_position_at(o.time_ns); other.located())
     d = std::min({d, azimuth_distance_deg(other.azimuth_deg, front),
                   azimuth_distance_deg(other.azimuth_deg, back)});
+  // And on the track the stream follows over the front-back window (its events are placed there).
+  if (side_line_.valid()) {
+    const double l = side_line_.at(o.time_ns);
+    d = std::min({d, azimuth_distance_deg(l, front), azimuth_distance_deg(l, back)});
+  }
   return d;
 }
 

@@ -92,6 +92,17 @@ double Associator::close_fraction(std::uint64_t ka, std::uint64_t kb) const {
   return static_cast<double>(count) / static_cast<double>(window_ticks_);
 }
 
+bool Associator::close_now(std::uint64_t ka, std::uint64_t kb) const {
+  const auto it = pairs_.find(pair_key(ka, kb));
+  return it != pairs_.end() && it->second.last_tick == tick_index_ &&
+         it->second.close[tick_index_ % window_ticks_] != 0;
+}
+
+std::uint64_t Associator::joining_id_of(const Stream& s) const {
+  const auto it = joining_.find(s.key());
+  return it != joining_.end() ? it->second.target_id : 0;
+}
+
 void Associator::record_pair(std::uint64_t ka, std::uint64_t kb, bool close) {
   auto& h = pairs_[pair_key(ka, kb)];
   if (h.close.empty()) {
@@ -145,15 +156,9 @@ bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location
             settings_.deassociation.max_azimuth_diff_deg)
       return false;
   }
-  {
-    const auto& f = settings_.formation;
-    const double fa = group_f0(a);
-    const double fb = group_f0(b);
-    if (fa > 0.0 && fb > 0.0 &&
-        harmonic_mismatch(fa, fb, 1, f.harmonic_tolerance) < 0.0) {  // the same voice: 1:1
-      ++stats_.refused_contradictions;
-      return false;
-    }
+  if (!same_voice_or_unknown(a, b)) {
+    ++stats_.refused_contradictions;
+    return false;
   }
   AssociationStream* ga = group_of(a);
   AssociationStream* gb = group_of(b);
@@ -191,6 +196,14 @@ bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location
   gone->ended = true;
   ++stats_.merges;
   return true;
+}
+
+bool Associator::same_voice_or_unknown(const Stream& a, const Stream& b) const {
+  const double fa = group_f0(a);
+  const double fb = group_f0(b);
+  // The same voice: F0s 1:1 within the harmonicity tolerance.
+  return !(fa > 0.0 && fb > 0.0 &&
+           harmonic_mismatch(fa, fb, 1, settings_.formation.harmonic_tolerance) < 0.0);
 }
 
 double Associator::group_f0(const Stream& s) const {
@@ -445,9 +458,176 @@ void Associator::tick(Nanos t_ns, std::vector<std::uint64_t>& ended) {
   deassociate_diverged(t_ns);
   update_positions(t_ns);
   mark_sound_in_view();
+  update_joining(t_ns);
+  reidentify(t_ns);
   // Pair histories of streams that are gone.
   std::erase_if(pairs_,
                 [&](const auto& kv) { return tick_index_ - kv.second.last_tick > window_ticks_; });
+}
+
+void Associator::update_joining(Nanos t_ns) {
+  joining_.clear();
+  if (!settings_.association.publish_joining) {
+    first_joining_ns_.clear();
+    return;
+  }
+  const double window_ns = settings_.association.window_ms * 1e6;
+  const unsigned lower_level_pairs[] = {
+      modality_bit(Modality::kSound) | modality_bit(Modality::kFace),
+      modality_bit(Modality::kFace) | modality_bit(Modality::kStereo),
+      modality_bit(Modality::kStereo) | modality_bit(Modality::kSound)};
+  const auto has_rule = [&](Modality a, Modality b) {
+    const unsigned pair = modality_bit(a) | modality_bit(b);
+    return std::find(std::begin(lower_level_pairs), std::end(lower_level_pairs), pair) !=
+           std::end(lower_level_pairs);
+  };
+  // Oldest first (formation's order), so that a target's own joining is known when it is asked.
+  for (const auto& bp : formation_.streams()) {
+    Stream& b = *bp;
+    if (!b.confirmed() || !live(b, t_ns) || b.association() != 0 ||
+        b.modality() == Modality::kSpeaker)
+      continue;
+    const auto first = first_joining_ns_.find(b.key());
+    if (first != first_joining_ns_.end() && static_cast<double>(t_ns - first->second) > window_ns)
+      continue;  // the rule had its window: b is its own person
+    const Stream* best = nullptr;
+    double best_fraction = -1.0;
+    for (const auto& mp : formation_.streams()) {
+      const Stream& m = *mp;
+      if (&m == &b || m.modality() == Modality::kSpeaker) continue;
+      // Another type: the lower-level rule; the same type: the duplicate rule (sound, face).
+      const bool same_type = m.modality() == b.modality();
+      if (same_type ? !settings_.formation.merge_duplicates || b.modality() == Modality::kStereo
+                    : !has_rule(b.modality(), m.modality()))
+        continue;
+      if (!live(m, t_ns) || !older(m, b) || joining_.contains(m.key())) continue;
+      // Younger than the association stream too: a member's association may start before it.
+      if (const AssociationStream* g = association_of(m);
+          g != nullptr && g->start_ns > b.start_ns())
+        continue;
+      if (!close_now(b.key(), m.key())) continue;
+      if (!same_type && (!may_associate(b, m) || !same_voice_or_unknown(b, m))) continue;
+      const double fraction = close_fraction(b.key(), m.key());
+      if (fraction > best_fraction) {
+        best = &m;
+        best_fraction = fraction;
+      }
+    }
+    if (best == nullptr) continue;
+    first_joining_ns_.try_emplace(b.key(), t_ns);
+    const AssociationStream* g = association_of(*best);
+    joining_[b.key()] = Joining{best->key(), g != nullptr ? g->id : best->id()};
+  }
+  // Forget streams that are gone.
+  std::erase_if(first_joining_ns_,
+                [&](const auto& kv) { return formation_.find(kv.first) == nullptr; });
+}
+
+void Associator::reidentify(Nanos t_ns) {
+  const double memory_ns = settings_.association.identity_memory_ms * 1e6;
+  if (!(memory_ns > 0.0)) {
+    identities_.clear();
+    return;
+  }
+  // The published tracks (one per person: association streams, and the streams that are neither
+  // members nor joining), each named by the face ID of its face stream, a member's or a joining
+  // one's.
+  struct Track {
+    AssociationStream* association = nullptr;
+    Stream* stream = nullptr;
+    std::string name;
+    std::uint64_t id() const { return association != nullptr ? association->id : stream->id(); }
+    void set_id(std::uint64_t id) const {
+      if (association != nullptr)
+        association->id = id;
+      else
+        stream->set_id(id);
+    }
+  };
+  const double ratio = settings_.association.identity_min_vote_ratio;
+  const auto face_name = [ratio](const Stream& s) -> std::string {
+    if (s.modality() != Modality::kFace || !s.confirmed() || s.ended()) return "";
+    const auto labels = s.labels();
+    if (labels.empty() || labels.front().name == "unknown") return "";
+    if (labels.size() > 1 && !(labels[0].probability >= ratio * labels[1].probability)) return "";
+    return labels.front().name;
+  };
+  std::vector<Track> tracks;
+  std::unordered_map<std::uint64_t, std::size_t> track_of_key;  // stream key -> track
+  for (auto& a : associations_) {
+    if (a.ended) continue;
+    tracks.push_back(Track{&a, nullptr, ""});
+    for (const auto k : a.members) track_of_key[k] = tracks.size() - 1;
+  }
+  for (const auto& sp : formation_.streams()) {
+    if (!sp->confirmed() || sp->ended() || sp->association() != 0 || joining_.contains(sp->key()))
+      continue;
+    tracks.push_back(Track{nullptr, sp.get(), ""});
+    track_of_key[sp->key()] = tracks.size() - 1;
+  }
+  const auto name_track = [&](const Stream& s, std::size_t t) {
+    if (tracks[t].name.empty()) tracks[t].name = face_name(s);
+  };
+  for (const auto& sp : formation_.streams()) {
+    if (const auto it = track_of_key.find(sp->key()); it != track_of_key.end()) {
+      name_track(*sp, it->second);
+    } else if (const auto j = joining_.find(sp->key()); j != joining_.end()) {
+      if (const auto t = track_of_key.find(j->second.target_key); t != track_of_key.end())
+        name_track(*sp, t->second);
+    }
+  }
+  std::unordered_map<std::uint64_t, std::size_t> live_ids;
+  for (std::size_t i = 0; i < tracks.size(); ++i) live_ids[tracks[i].id()] = i;
+  bool renamed = false;
+  for (auto& tr : tracks) {
+    if (tr.name.empty()) continue;
+    const std::uint64_t id = tr.id();
+    if (const auto it = identities_.find(id); it != identities_.end() && it->second.name == tr.name)
+      continue;
+    // The latest ended track with this name within the memory, gone for more than one tick (its
+    // ended record is in the last snapshot, and ids are unique in a snapshot); none if a live
+    // track carries the name.
+    std::uint64_t old_id = 0;
+    Nanos old_last = 0;
+    bool name_live = false;
+    for (const auto& [oid, ident] : identities_) {
+      if (ident.name != tr.name) continue;
+      if (live_ids.contains(oid)) {
+        name_live = true;
+        continue;
+      }
+      const double gone_ns = static_cast<double>(t_ns - ident.last_ns);
+      if (gone_ns <= settings_.association.sync_interval_ms * 1e6 || gone_ns > memory_ns) continue;
+      if (old_id == 0 || ident.last_ns > old_last) {
+        old_id = oid;
+        old_last = ident.last_ns;
+      }
+    }
+    if (old_id == 0 || name_live) continue;
+    live_ids.erase(id);
+    tr.set_id(old_id);
+    live_ids[old_id] = 0;
+    renamed = true;
+  }
+  for (const auto& tr : tracks) {
+    if (tr.name.empty()) {
+      // A track keeps its name while it lives (a face that left its association named it).
+      if (auto it = identities_.find(tr.id()); it != identities_.end()) it->second.last_ns = t_ns;
+      continue;
+    }
+    identities_[tr.id()] = Identity{tr.name, t_ns};
+  }
+  std::erase_if(identities_, [&](const auto& kv) {
+    return static_cast<double>(t_ns - kv.second.last_ns) > memory_ns;
+  });
+  if (!renamed) return;
+  // Joining streams name their target by its published id.
+  for (auto& [key, j] : joining_) {
+    if (const Stream* target = formation_.find(j.target_key)) {
+      const AssociationStream* g = association_of(*target);
+      j.target_id = g != nullptr ? g->id : target->id();
+    }
+  }
 }
 
 void Associator::mark_sound_in_view() {

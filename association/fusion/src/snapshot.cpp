@@ -65,6 +65,7 @@ void fill_snapshot(const StreamFormation& formation, const Associator& associato
     m->set_f0_hz(s.f0_hz());
     m->set_age_ms(ns_to_ms(t_ns - s.start_ns()));
     m->set_association_id(associator.association_id_of(s));
+    m->set_joining_id(associator.joining_id_of(s));
     m->set_event_count(s.events());
     m->set_yaw_extrapolated(s.yaw_flagged());
   }

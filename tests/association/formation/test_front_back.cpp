@@ -84,6 +84,43 @@ TEST(FrontBack, ATalkerTurnedToTheFrontEndsInFrontAtItsDirection) {
   EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.5)).azimuth_deg, 120.0, 5.0);
 }
 
+// A still talker behind near the side line (100°, heard at 80°) and a turn of 40°/s that starts
+// at 1.5 s and brings it to the front at 1.75 s: the stream, in front at 80° at first (no turn, no
+// telling), is on the talker's track at 100° (±5°: the jitter and the line's lag) by 2.0 s, 12°
+// after the crossing, and stays there.
+TEST(FrontBack, ATalkerCarriedToTheFrontAcrossTheSideLineIsFoundThere) {
+  TurningScene r;
+  for (int k = 0; 0.03 * k <= 3.0 + 1e-9; ++k) {
+    const double t = 0.03 * k;
+    r.formation.connect({heard(t, 100.0, t < 1.5 ? 0.0 : std::min(60.0, 40.0 * (t - 1.5)), k)});
+    if (t < 1.5 - 1e-9) {
+      EXPECT_NEAR(r.first().position_at(testing::s_to_ns(t)).azimuth_deg, 80.0, 5.0) << t;
+    } else if (t > 2.0) {
+      EXPECT_NEAR(r.first().position_at(testing::s_to_ns(t)).azimuth_deg, 100.0, 5.0) << t;
+    }
+  }
+  EXPECT_EQ(r.streams(), 1U);
+  EXPECT_FALSE(r.first().behind());
+}
+
+// A still talker in front at 70° that a slow turn (0° -> -45° at 9°/s, paper 1 Fig. 5's) carries
+// behind (body 70° -> 115°): its events change sides at the side line, its track does not; the
+// stream stays at 70° (±5°) the whole time and ends behind. (Its mirror runs straight at 18°/s
+// while the turn lasts, which a walker explains too: it must not be taken at the crossing.)
+TEST(FrontBack, AStillTalkerCarriedBehindAcrossTheSideLineKeepsItsDirection) {
+  TurningScene r;
+  const auto yaw = [](double t) { return t < 1.0 ? 0.0 : std::max(-45.0, -9.0 * (t - 1.0)); };
+  for (int k = 0; 0.03 * k <= 7.0 + 1e-9; ++k) {
+    const double t = 0.03 * k;
+    r.formation.connect({heard(t, 70.0, yaw(t), k)});
+    if (t > 0.3) {
+      EXPECT_NEAR(r.first().position_at(testing::s_to_ns(t)).azimuth_deg, 70.0, 5.0) << t;
+    }
+  }
+  EXPECT_EQ(r.streams(), 1U);
+  EXPECT_TRUE(r.first().behind());
+}
+
 // Without a turn the two sides cannot be told apart: the stream stays in front (the default).
 TEST(FrontBack, WithoutATurnTheStreamStaysInFront) {
   TurningScene r;

@@ -3,9 +3,9 @@
 // sensor) through the engine; the snapshots are scored against the scene truth with the project's
 // scorer (CLEAR MOT, IDF1) with a 10° gate.
 //
-// The aim is MOTA >= 0.9, IDF1 >= 0.9 and at most one ID switch per scene. Where a scene
-// does not reach it yet, its aim is kept as a DISABLED_ test; every scene has an enabled test of
-// the bound measured today (a regression guard; the figures are printed either way).
+// The aim is MOTA >= 0.9, IDF1 >= 0.9 and at most one ID switch per scene (met on all
+// three); every scene also has a test of the bound measured today (a regression guard; the figures
+// are printed either way).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -47,11 +47,14 @@ struct Bound {
   std::uint64_t id_switches;
 };
 
-// Measured on this code (see association/README.md, "Replay scores").
+// Measured on this code (see association/README.md, "Replay scores"): young streams published
+// as joining the person they are next to, sound tracks followed across the side line (±90°),
+// re-identification by face. Bounds are the measured figures less 0.02 (MOTA, IDF1) for platform
+// differences in the last digits of the noise draws and fits.
 const Bound kMeasured[] = {
-    {"paper2-two-speakers", 0.80, 0.90, 0},       // measured 0.818 / 0.912 / 0
-    {"paper1-fig5-two-speakers", 0.82, 0.71, 1},  // measured 0.840 / 0.727 / 1
-    {"paper1-crossing-talkers", 0.90, 0.95, 0},   // measured 0.910 / 0.957 / 0: meets the aim
+    {"paper2-two-speakers", 0.91, 0.94, 0},       // measured 0.932 / 0.966 / 0
+    {"paper1-fig5-two-speakers", 0.97, 0.97, 0},  // measured 0.990 / 0.995 / 0
+    {"paper1-crossing-talkers", 0.97, 0.97, 0},   // measured 0.995 / 0.997 / 0
 };
 
 class Replay : public ::testing::TestWithParam<Bound> {};
@@ -72,14 +75,10 @@ void expect_aim(const sim::ScoreResult& r) {
   EXPECT_LE(r.id_switches, 1U);
 }
 
-// The aim, met on the crossing talkers.
+// The aim, met on the three scenes.
 TEST(ReplayAim, CrossingTalkersMeetsTheAim) { expect_aim(scene_score("paper1-crossing-talkers")); }
-
-// Not met yet on these two (see association/README.md, "Replay scores"): kept, disabled.
-TEST(ReplayAim, DISABLED_Paper2TwoSpeakersMeetsTheAim) {
-  expect_aim(scene_score("paper2-two-speakers"));
-}
-TEST(ReplayAim, DISABLED_Paper1Fig5TwoSpeakersMeetsTheAim) {
+TEST(ReplayAim, Paper2TwoSpeakersMeetsTheAim) { expect_aim(scene_score("paper2-two-speakers")); }
+TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
   expect_aim(scene_score("paper1-fig5-two-speakers"));
 }
 

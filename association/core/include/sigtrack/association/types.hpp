@@ -143,19 +143,18 @@ struct FormationSettings {
   // one moves at twice the turn's speed past a still source, and bends where the turn does past a
   // walker. Each track is scored as a walker's (a line in time; residuals of sd
   // front_back_direction_sd_deg, speed with a prior of sd front_back_walker_speed_sd_deg_s); the
-  // stream moves to the other side when that side's cost is lower by front_back_decision_margin,
-  // once the body has turned front_back_min_yaw_span_deg within the window. Each event then
-  // joins at its candidate (θ or its mirror) nearer the stream's line. A sound stream associated
-  // with a face or stereo stream is in front.
+  // stream moves to the other track when that track's cost is lower by
+  // front_back_decision_margin, once the body has turned front_back_min_yaw_span_deg within the
+  // window. A track puts each event on its candidate (θ or its mirror) nearer the track's line,
+  // so a source the turn carries across the side line (±90°) stays on one track; each new event
+  // joins at its candidate nearer the track the stream follows. A sound stream associated with a
+  // face or stereo stream is in front.
   bool resolve_front_back = true;
   double front_back_window_ms = 3000.0;            // ours: the papers' 3 s of de-association
   double front_back_min_yaw_span_deg = 10.0;       // ours: 2 x the 5° sound grid
   double front_back_direction_sd_deg = 5.0;        // ours: the papers' ±10° for sound as 2 sd
   double front_back_walker_speed_sd_deg_s = 20.0;  // ours: 0.7 m/s across at 2 m
-  // A sound heard within this of ±90° (where the two candidates meet, and a source passes from
-  // one side to the other) starts the test afresh (ours: 2 sd of the sound's direction).
-  double front_back_side_line_margin_deg = 10.0;
-  double front_back_decision_margin = 9.0;  // ours: a likelihood ratio of e^4.5 (~90:1)
+  double front_back_decision_margin = 9.0;         // ours: a likelihood ratio of e^4.5 (~90:1)
 };
 
 struct AssociationRules {
@@ -168,6 +167,21 @@ struct AssociationRules {
   // Ours: two streams with locations are not associated by name (speaker-face, speaker-sound)
   // when that would put directions further apart than the de-association threshold.
   bool check_location_on_name_association = true;
+  // Ours (standard multi-object tracking practice): a confirmed stream that is younger than a
+  // stream it may be associated with (or than that stream's association stream), within the
+  // lower-level gate of it at a tick, is published as joining it (Stream.joining_id) while the
+  // rule above accumulates its "more than 50 % of 1 s": it is that person meanwhile, not a
+  // second one. This lasts at most window_ms from the stream's first such tick; a stream the rule
+  // has not associated by then is its own track again. The rule itself is unchanged.
+  bool publish_joining = true;
+  // Ours (re-identification, standard multi-object tracking practice): a person's face ID names
+  // their published track; when a new track is named by a face that an ended track carried up to
+  // identity_memory_ms ago, and no live track carries it, the new track takes the ended one's id
+  // (whoever follows a person by id keeps following them after they were silent and out of
+  // sight). A face names a track once its stream is confirmed and the name has at least
+  // identity_min_vote_ratio times the votes of the runner-up. 0: off.
+  double identity_memory_ms = 60000.0;
+  double identity_min_vote_ratio = 2.0;  // ours: a clear winner of the stream's re-vote
 };
 
 struct DeassociationRules {

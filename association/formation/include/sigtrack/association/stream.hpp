@@ -55,14 +55,16 @@ class Stream {
 
   // The world azimuth the observation has in this stream: for a sound with front-back resolution
   // on, whichever of its two candidates (front θ, or the mirror ±180° − θ behind) is nearer the
-  // stream's line; otherwise the observation's own world azimuth.
+  // track the stream follows over the front-back window (before it has one: its line); otherwise
+  // the observation's own world azimuth.
   double world_azimuth_for(const Observation& o) const;
   // Where the stream's line would put it on the other side of the ears (every kept event at its
-  // mirrored candidate); not located unless a sound stream with front-back resolution on.
+  // other candidate); not located unless a sound stream with front-back resolution on.
   Position other_side_position_at(Nanos t_ns) const;
-  // How far a sound event is from the stream, degrees: the nearer of its line here and its line
+  // How far a sound event is from the stream, degrees: the nearest of its line here, its line
   // on the other side (while the body turns, the events of a source on the side the stream has
-  // not moved to yet drift away from its line at twice the turn's speed; they are still its own).
+  // not moved to yet drift away from its line at twice the turn's speed; they are still its own)
+  // and the track it follows over the front-back window.
   double sound_azimuth_mismatch_deg(const Observation& o) const;
   // Whether the stream's source is behind the body (|body azimuth| > 90°) by its last event.
   bool behind() const { return behind_; }
@@ -93,9 +95,29 @@ class Stream {
     double body_azimuth_deg;
     double body_yaw_deg;
   };
+  // A world track over the front-back window: a + slope · (t − t0).
+  struct Line {
+    Nanos t0_ns = 0;
+    double a_deg = kNaN;
+    double slope_deg_s = 0.0;
+    bool valid() const { return !std::isnan(a_deg); }
+    double at(Nanos t_ns) const {
+      return a_deg + slope_deg_s * static_cast<double>(t_ns - t0_ns) * 1e-9;
+    }
+  };
+  // One hypothesis of the front-back test: each kept (θ, ψ) on one of its two candidates (pick
+  // 1: the mirror behind), the walker line through them and its cost.
+  struct SideFit {
+    Line line;
+    double cost = 0.0;
+    std::vector<char> pick;
+  };
+  SideFit fit_picks(std::vector<char> pick) const;
+  SideFit refine(SideFit fit) const;
   void refit();
   // The front-back test over sides_ (see FormationSettings::resolve_front_back).
   void resolve_front_back();
+  void adopt(const SideFit& fit);
   void move_to_side(bool behind);
   void vote(const std::vector<Label>& labels, Nanos t_ns);
 
@@ -114,6 +136,7 @@ class Stream {
   std::deque<Point> points_;
   std::deque<SidePoint> sides_;  // sound: recent (θ, yaw) pairs for the front-back test
   bool behind_ = false;
+  Line side_line_;  // the hypothesis the stream follows (invalid: none yet)
   bool seen_in_front_ = false;
   // The fitted lines: value = v0 + slope * (t - fit_t0), seconds.
   Nanos fit_t0_ = 0;

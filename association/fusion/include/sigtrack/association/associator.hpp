@@ -22,6 +22,12 @@
 //    a member whose direction differs from the association's by more than 30° for 3 s leaves;
 //    an association left with one member dissolves (paper 1 §4.3, paper 2 §3.5).
 //  - Position: of the most accurate live member, stereo, then face, then sound (paper 2 §3.5).
+//  - Joining (ours, AssociationRules::publish_joining): a young confirmed stream within the
+//    lower-level gate of an older stream it may be associated with is, for at most the window
+//    from its first such tick, published as joining that stream (or its association stream)
+//    instead of as a person of its own, while the 50 %-of-1 s rule accumulates.
+//  - Re-identification (ours, AssociationRules::identity_memory_ms): a new published track named
+//    by the face of an ended track takes that track's id.
 //
 // Published ids (ours, why: scorers and the attention node follow a person by id): a new
 // association stream takes over the id of its oldest member, which gets a fresh id; when an
@@ -29,6 +35,7 @@
 // reused.
 
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -77,6 +84,9 @@ class Associator {
   std::uint64_t association_id_of(const Stream& s) const;
   // Fraction of the window in which the pair was close (0 if never evaluated).
   double close_fraction(std::uint64_t key_a, std::uint64_t key_b) const;
+  // The published id of the stream or association stream `s` is joining at the last tick (0:
+  // none; see publish_joining).
+  std::uint64_t joining_id_of(const Stream& s) const;
   const AssociatorStats& stats() const { return stats_; }
 
   // Whether `a` and `b` may be associated now (contradiction rules); exposed for tests.
@@ -84,6 +94,12 @@ class Associator {
 
  private:
   void mark_sound_in_view();
+  void update_joining(Nanos t_ns);
+  void reidentify(Nanos t_ns);
+  // Whether the pair was evaluated at this tick and was close.
+  bool close_now(std::uint64_t key_a, std::uint64_t key_b) const;
+  // The voice rule: two sound F0s (own or remembered by the association) must be one voice.
+  bool same_voice_or_unknown(const Stream& a, const Stream& b) const;
   struct PairHistory {
     std::vector<std::uint8_t> close;  // ring of the window's ticks
     std::uint64_t last_tick = 0;      // tick index of the newest slot
@@ -109,6 +125,17 @@ class Associator {
   StreamFormation& formation_;
   std::vector<AssociationStream> associations_;
   std::unordered_map<std::uint64_t, PairHistory> pairs_;
+  struct Joining {
+    std::uint64_t target_key = 0;  // the stream it is close to (or a member of the association)
+    std::uint64_t target_id = 0;   // the published id it joins
+  };
+  std::unordered_map<std::uint64_t, Joining> joining_;         // stream key -> what it joins
+  std::unordered_map<std::uint64_t, Nanos> first_joining_ns_;  // stream key -> its first tick
+  struct Identity {
+    std::string name;   // the face ID that named the track
+    Nanos last_ns = 0;  // the last tick the track was live
+  };
+  std::unordered_map<std::uint64_t, Identity> identities_;  // published id -> its face name
   std::size_t window_ticks_;
   std::uint64_t tick_index_ = 0;
   std::uint64_t last_key_ = 0;

@@ -41,7 +41,8 @@ struct TimedHypotheses {
 };
 
 // One per person: every association stream, and every single stream that is a member of no
-// association stream (in this snapshot); ended streams are skipped. Azimuths are world already.
+// association stream (in this snapshot) and joins no live stream (joining_id); ended streams are
+// skipped. Azimuths are world already.
 std::vector<Hypothesis> hypotheses_from_snapshot(const v1::StreamSnapshot& snapshot);
 
 // The body yaw at t_s from the truth (nearest frame; the first/last outside their span).
