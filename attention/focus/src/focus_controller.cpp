@@ -16,7 +16,6 @@ constexpr double kNanosPerMs = 1e6;
 
 double ms_between(Nanos from, Nanos to) { return static_cast<double>(to - from) / kNanosPerMs; }
 
-bool is_auditory(v1::StreamKind k) { return k == v1::STREAM_SOUND || k == v1::STREAM_SPEAKER; }
 bool is_visual(v1::StreamKind k) { return k == v1::STREAM_FACE || k == v1::STREAM_STEREO; }
 // A member that still gets events (an unset state is taken as live: the publisher did not say).
 bool is_live(const v1::Stream& s) {
@@ -173,23 +172,32 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
              ? kinds_.erase(it)
              : std::next(it);
 
-  // Which sides (auditory, visual) an association has, and which of them still get events.
+  // Which sides (auditory, visual) an association has, and which of them still get events. The
+  // auditory side is live when one of its sound streams is: a speaker stream has no direction,
+  // and the one speaker stream takes every talker's events (paper 2 §3.5), so its events say
+  // that someone talks, not that this association's person does. Only an association without a
+  // sound member (a face named by voice) counts its speaker stream as the live auditory side.
   const auto sides = [&](const v1::Stream& a, bool& audio, bool& visual, bool& audio_live,
                          bool& visual_live) {
     audio = visual = audio_live = visual_live = false;
+    bool has_sound = false, speaker_live = false;
     for (const auto m : a.member_ids()) {
       const auto k = kinds_.find(m);
       if (k == kinds_.end()) continue;
       const auto l = view.live.find(m);
       const bool live = l != view.live.end() && is_live(*l->second);
-      if (is_auditory(k->second)) {
-        audio = true;
+      if (k->second == v1::STREAM_SOUND) {
+        audio = has_sound = true;
         audio_live = audio_live || live;
+      } else if (k->second == v1::STREAM_SPEAKER) {
+        audio = true;
+        speaker_live = speaker_live || live;
       } else if (is_visual(k->second)) {
         visual = true;
         visual_live = visual_live || live;
       }
     }
+    if (!has_sound) audio_live = speaker_live;
   };
   for (const auto& [id, s] : view.live) {
     if (view.members.count(id) != 0) continue;  // attended through its association
@@ -300,16 +308,35 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
   focus_members_ = {focus.member_ids().begin(), focus.member_ids().end()};
   if (const auto* fc = view.candidate(focus_id_)) focus_class_ = fc->cls;
   std::string missing_side;
+  bool observed = true;  // some member still gets events
   if (focus.kind() == v1::STREAM_ASSOCIATION) {
     bool audio = false, visual = false, al = false, vl = false;
     sides(focus, audio, visual, al, vl);
     if (audio && !al) missing_side = "auditory";
     if (visual && !vl) missing_side = missing_side.empty() ? "visual" : "auditory and visual";
+    observed = (audio && al) || (visual && vl);
   }
   if (missing_side.empty()) {
     degraded_since_ns_.reset();
   } else if (!degraded_since_ns_) {
     degraded_since_ns_ = now_ns;
+  }
+  // Step 2 keeps an association while one of its streams is missing and another still observes
+  // the person ("one of the visual and auditory streams terminates", paper 1 §4.4). With every
+  // side missing nothing observes anybody there any more: the focus is lost, as when a stream
+  // ends (a silent talker's sound-only association would otherwise hold the head for 3 s while
+  // the next talker speaks). With nothing else to attend, it stays.
+  if (!observed) {
+    if (const auto best = best_by(view, config_.priority, focus_id_, {})) {
+      const std::uint64_t old = focus_id_;
+      take_focus(*best, now_ns);
+      return finish(view, now_ns, v1::MotorCommand::RULE_FOCUS_LOST,
+                    fmt::format("association {} has no side that still gets events: stream {} "
+                                "({}, {:.1f} deg) by priority {}",
+                                old, focus_id_, to_string(focus_class_), focus_azimuth_deg_,
+                                order_text(config_.priority)),
+                    true);
+    }
   }
   // Track the focus's direction now, so that "turning" below compares with the current target.
   update_target(now_ns, false);

@@ -95,6 +95,56 @@ TEST(AttentionStep2, AssociationWithADormantMemberKeepsTheFocus) {
   EXPECT_NE(d.reason.find("visual"), std::string::npos) << d.reason;
 }
 
+// Step 2 needs a side that still observes the person. The focus is a talker heard, not seen,
+// named by voice (association 10: sound 1 and the speaker stream 7); the talker falls silent
+// (sound 1 dormant) and another starts elsewhere (sound 3, out of view). The speaker stream stays
+// active: it takes every talker's events, so it says nothing about talker 1. Nothing observes
+// talker 1 any more, so the focus goes to the new talker at once, not after step 3's 3 s.
+TEST(AttentionStep2, AnAssociationWithNoSideLeftLosesTheFocusAtOnce) {
+  FocusController c(shipped_config());
+  hold_scene(c, 0.0, 0.0, {sound(1, 30), speaker(7), association(10, 30, {1, 7})}, 30.0);
+  ASSERT_EQ(c.focus_stream_id(), 10u);
+  hold_scene(c, 0.1, 1.0, {sound(1, 30), speaker(7), association(10, 30, {1, 7})}, 30.0);
+  ASSERT_EQ(c.focus_stream_id(), 10u);
+  const auto d = c.decide(snapshot(1.1,
+                                   {sound(1, 30, v1::STREAM_DORMANT), speaker(7),
+                                    association(10, 30, {1, 7}), sound(3, -60)},
+                                   30.0),
+                          at_s(1.1));
+  EXPECT_EQ(d.focus_stream_id, 3u) << d.reason;
+  EXPECT_EQ(d.rule, MC::RULE_FOCUS_LOST) << d.reason;
+  EXPECT_TRUE(d.changed);
+}
+
+// The same silence while the person is still seen (face 2 live): step 2 keeps the association,
+// the active speaker stream notwithstanding (its auditory side is the dormant sound stream). The
+// other stream is a face elsewhere: a new sound would take the focus by priority anyway (sound
+// over associated, paper 2 §3.6), whatever step 2 says.
+TEST(AttentionStep2, ASilentTalkerStillSeenKeepsTheFocus) {
+  FocusController c(shipped_config());
+  const auto talking = std::vector<v1::Stream>{sound(1, 30), face(2, 30), speaker(7),
+                                               association(10, 30, {1, 2, 7})};
+  hold_scene(c, 0.0, 1.0, talking, 30.0);
+  ASSERT_EQ(c.focus_stream_id(), 10u);
+  const auto d = hold_scene(c, 1.1, 2.0,
+                            {sound(1, 30, v1::STREAM_DORMANT), face(2, 30), speaker(7),
+                             association(10, 30, {1, 2, 7}), face(3, -60)},
+                            30.0);
+  EXPECT_EQ(d.focus_stream_id, 10u) << d.reason;
+  EXPECT_EQ(d.rule, MC::RULE_KEEP_ASSOCIATION) << d.reason;
+  EXPECT_NE(d.reason.find("auditory"), std::string::npos) << d.reason;
+}
+
+// A face named by voice alone (face 2 and the speaker stream, no sound stream): the speaker
+// stream is its auditory side, live while it gets events; nothing is missing.
+TEST(AttentionStep2, AFaceNamedByVoiceIsWhole) {
+  FocusController c(shipped_config());
+  const auto d =
+      hold_scene(c, 0.0, 2.0, {face(2, 30), speaker(7), association(10, 30, {2, 7})}, 30.0);
+  EXPECT_EQ(d.focus_stream_id, 10u) << d.reason;
+  EXPECT_EQ(d.rule, MC::RULE_KEEP) << d.reason;
+}
+
 // Step 3 at its edge: dormant from 2.0 s; at 2.0 + 2.9 s the focus is kept, at 2.0 + 3.1 s it
 // has moved, by (a): the other associated stream, although the sound 3 ranks higher by priority.
 TEST(AttentionStep3, AfterThreeSecondsTheFocusChangesToAnAssociatedStream) {
