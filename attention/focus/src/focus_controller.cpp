@@ -201,6 +201,9 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
   };
   for (const auto& [id, s] : view.live) {
     if (view.members.count(id) != 0) continue;  // attended through its association
+    // A young stream joining another (sig-association's joining_id) is that stream's person, not
+    // another one to turn to.
+    if (s->joining_id() != 0 && view.live.count(s->joining_id()) != 0) continue;
     Candidate c{s, v1::MotorCommand::FOCUS_CLASS_UNSPECIFIED, first_seen_ns_[id]};
     if (s->kind() == v1::STREAM_ASSOCIATION) {
       bool audio = false, visual = false, al = false, vl = false;

@@ -162,5 +162,25 @@ TEST(AttentionPriority, LostFocusGoesToTheBestStreamAtOnce) {
   EXPECT_FALSE(d.changed);
 }
 
+// A stream joining another (sig-association's joining_id: it waits the papers' 50 % of 1 s to
+// become a member) is that stream's person: the sound 6 joining association 10 is not an unseen
+// talker to turn to, though sound outranks associated. Once it names no live stream it counts.
+TEST(AttentionPriority, AJoiningStreamIsNotAnotherTalker) {
+  auto joining = sound(6, 12);
+  joining.set_joining_id(10);
+  {
+    FocusController c(shipped_config());
+    const auto d =
+        c.decide(snapshot(1.0, {sound(2, 10), face(3, 10), association(10, 10, {2, 3}), joining}),
+                 at_s(1.0));
+    EXPECT_EQ(d.focus_stream_id, 10u) << d.reason;
+  }
+  {
+    FocusController c(shipped_config());
+    const auto d = c.decide(snapshot(1.0, {face(3, 10), joining}), at_s(1.0));
+    EXPECT_EQ(d.focus_stream_id, 6u) << d.reason;  // association 10 is not in the snapshot
+  }
+}
+
 }  // namespace
 }  // namespace sigtrack::attention
