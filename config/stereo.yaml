@@ -53,8 +53,11 @@ stereo:
 
   # "segmentation of a region with similar disparity in DM_1D" (paper 2). Ours: similar =
   # within max(similar_px, similar_fraction · d) of the run's mean (6 % of d is 6 % of depth),
-  # runs may bridge max_gap_px columns without a value; a run stands out when the disparity steps
-  # by max(edge_step_px, edge_step_fraction · d) at both ends (or it meets the image border).
+  # runs may bridge max_gap_px columns without a value. A step is max(edge_step_px,
+  # edge_step_fraction · d) between a run's last edge_probe_px values and the next ones beyond it;
+  # a run stands out when it steps down (to something farther) at one end at least, and at the
+  # other end too or meets the border, a blank stretch or something nearer hiding it, never a
+  # smooth continuation (a wall's piece cut off by the border or by people is behind all of them).
   segments:
     similar_px: 1.0
     similar_fraction: 0.06

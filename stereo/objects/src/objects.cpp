@@ -107,42 +107,57 @@ std::vector<float> column_disparities(const cv::Mat& disparity, const ObjectsCon
 
 namespace {
 
-// Mean of up to `probe` consecutive valid values of dm1d from `from` on, stepping by `step` (±1).
-// `reached_border`: the scan ran off the image through invalid columns only (the image's edge, or
-// the band left of the search range where no disparity exists); `found` false and not at the
-// border: more than `max_gap` invalid columns came first (an occlusion shadow, a blank patch).
+// Mean of up to `probe` consecutive valid values of dm1d from `from` on, stepping by `step` (±1),
+// after `gap` columns without a value. `reached_border`: the scan ran off the image through
+// invalid columns only (the image's edge, or the band left of the search range where no
+// disparity exists).
 struct Probe {
-  bool found = false;
   bool reached_border = false;
+  int gap = 0;
   double mean = 0.0;
 };
 
-Probe probe_side(const std::vector<float>& dm1d, int from, int step, int probe, int max_gap) {
+Probe probe_side(const std::vector<float>& dm1d, int from, int step, int probe) {
   Probe p;
   const int w = static_cast<int>(dm1d.size());
-  int gap = 0, n = 0;
+  int n = 0;
   double sum = 0.0;
   int i = from;
   for (; i >= 0 && i < w && n < probe; i += step) {
     const float x = dm1d[static_cast<std::size_t>(i)];
     if (std::isnan(x)) {
       if (n > 0) break;
-      ++gap;
+      ++p.gap;
       continue;
     }
-    if (n == 0 && gap > max_gap) return p;  // values again, but after a long invalid stretch
     sum += x;
     ++n;
   }
+  if (n > 0) p.mean = sum / n;
   // Fewer than `probe` values before the image ends: the matchers' outermost columns are
   // unreliable, so that is the border too.
-  if (n == 0 || (n < probe && (i < 0 || i >= w))) {
-    p.reached_border = true;
-    return p;
-  }
-  p.found = true;
-  p.mean = sum / n;
+  p.reached_border = n == 0 || (n < probe && (i < 0 || i >= w));
   return p;
+}
+
+// What lies beyond one end of a run. The left image is the disparity map's reference, so a
+// nearer surface hides from the right camera a band just left of its left edge, as wide as the
+// two disparities differ (d_near − d_far px): those columns have no value (left-right check). A
+// gap left of the nearer of the two is that shadow and does not hide the step; any other stretch
+// longer than max_gap leaves what is beyond the run unknown.
+RunSide classify_side(const Probe& inner, const Probe& outer, bool outer_is_left, double step_px,
+                      int max_gap_px) {
+  if (outer.reached_border) return RunSide::kBorder;
+  const double diff = outer.mean - inner.mean;  // > 0: beyond is nearer
+  const bool nearer_beyond = diff > 0.0;
+  // The shadow sits left of the nearer side: beyond the left end when the run is nearer, beyond
+  // the right end when what is beyond is nearer.
+  const bool shadow_side = outer_is_left != nearer_beyond;
+  const double allowed_gap = max_gap_px + (shadow_side ? std::abs(diff) : 0.0);
+  if (std::abs(diff) >= step_px && outer.gap <= allowed_gap)
+    return nearer_beyond ? RunSide::kOccluded : RunSide::kInFront;
+  if (outer.gap > max_gap_px) return RunSide::kBlank;
+  return RunSide::kSmooth;
 }
 
 }  // namespace
@@ -178,27 +193,17 @@ std::vector<Segment> segment_similar_runs(const std::vector<float>& dm1d,
     runs.push_back(s);
     i = last + 1;
   }
-  // Edges: the run's outermost values against its neighbours'. Inside a run every value is close
-  // to the mean, so the ends are compared, not the mean: a slanted wall changes smoothly across
-  // the cut between two of its runs, a body in front of the room does not.
+  // Ends: the run's outermost values against the first ones beyond. Inside a run every value is
+  // close to the mean, so the ends are compared, not the mean: a slanted wall changes smoothly
+  // across the cut between two of its runs, a body in front of the room does not.
   for (auto& s : runs) {
     const double step = config.edge_step_tolerance_px(s.disparity_px);
-    const Probe inner_left = probe_side(dm1d, s.first_column, +1, config.edge_probe_px, 0);
-    const Probe inner_right = probe_side(dm1d, s.last_column, -1, config.edge_probe_px, 0);
-    const Probe outer_left =
-        probe_side(dm1d, s.first_column - 1, -1, config.edge_probe_px, config.max_gap_px);
-    const Probe outer_right =
-        probe_side(dm1d, s.last_column + 1, +1, config.edge_probe_px, config.max_gap_px);
-    s.left_at_border = outer_left.reached_border;
-    s.right_at_border = outer_right.reached_border;
-    // A long stretch without values next to the run (an occlusion shadow, a blank wall) counts as
-    // an edge: nothing continues the run there.
-    s.left_edge = !outer_left.found && !outer_left.reached_border
-                      ? true
-                      : outer_left.found && std::abs(outer_left.mean - inner_left.mean) >= step;
-    s.right_edge = !outer_right.found && !outer_right.reached_border
-                       ? true
-                       : outer_right.found && std::abs(outer_right.mean - inner_right.mean) >= step;
+    const Probe inner_left = probe_side(dm1d, s.first_column, +1, config.edge_probe_px);
+    const Probe inner_right = probe_side(dm1d, s.last_column, -1, config.edge_probe_px);
+    const Probe outer_left = probe_side(dm1d, s.first_column - 1, -1, config.edge_probe_px);
+    const Probe outer_right = probe_side(dm1d, s.last_column + 1, +1, config.edge_probe_px);
+    s.left = classify_side(inner_left, outer_left, true, step, config.max_gap_px);
+    s.right = classify_side(inner_right, outer_right, false, step, config.max_gap_px);
   }
   return runs;
 }
@@ -301,16 +306,16 @@ std::vector<LengthwiseObject> find_lengthwise_objects(const cv::Mat& disparity,
                             config.max_width_m));
       continue;
     }
-    const bool left_ok = s.left_edge || s.left_at_border;
-    const bool right_ok = s.right_edge || s.right_at_border;
-    if (!left_ok || !right_ok || !(s.left_edge || s.right_edge)) {
-      reject(s, fmt::format("does not stand out (left {}, right {})",
-                            s.left_edge        ? "step"
-                            : s.left_at_border ? "border"
-                                               : "smooth",
-                            s.right_edge        ? "step"
-                            : s.right_at_border ? "border"
-                                                : "smooth"));
+    // A body stands out from the room: in front of what is beside it on one side at least, and
+    // on the other in front too, or unknown (the border, a blank stretch, or hidden by something
+    // nearer). A surface that goes on smoothly at an end is a wall or the floor. So is a piece of
+    // wall cut off only by the border and by people in front of it (between two people, or
+    // between the border and one): it is behind everything next to it, in front of nothing.
+    const bool smooth = s.left == RunSide::kSmooth || s.right == RunSide::kSmooth;
+    const bool in_front = s.left == RunSide::kInFront || s.right == RunSide::kInFront;
+    if (smooth || !in_front) {
+      reject(s, fmt::format("does not stand out (left {}, right {})", to_string(s.left),
+                            to_string(s.right)));
       continue;
     }
     auto o = region_of(disparity, s, config);

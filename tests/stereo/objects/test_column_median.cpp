@@ -73,11 +73,15 @@ TEST(Segments, RunsOfSimilarDisparityWithTheirEdges) {
   EXPECT_EQ(runs[1].last_column, 39);
   // Mean over the 19 valid columns: (18·30 + 30.5) / 19.
   EXPECT_NEAR(runs[1].disparity_px, (18 * 30.0 + 30.5) / 19.0, 1e-9);
-  EXPECT_TRUE(runs[1].left_edge);  // 30 → 10: a step of 20 ≥ max(2, 0.12·30)
-  EXPECT_TRUE(runs[1].right_edge);
-  // The background runs meet the image border on their outer sides.
-  EXPECT_TRUE(runs[0].left_at_border);
-  EXPECT_TRUE(runs[2].right_at_border);
+  // 30 → 10 on both sides: a step of 20 ≥ max(2, 0.12·30) down to something farther.
+  EXPECT_EQ(runs[1].left, RunSide::kInFront);
+  EXPECT_EQ(runs[1].right, RunSide::kInFront);
+  // The background runs meet the image border on their outer sides and the nearer object on
+  // their inner sides.
+  EXPECT_EQ(runs[0].left, RunSide::kBorder);
+  EXPECT_EQ(runs[0].right, RunSide::kOccluded);
+  EXPECT_EQ(runs[2].left, RunSide::kOccluded);
+  EXPECT_EQ(runs[2].right, RunSide::kBorder);
 }
 
 TEST(Segments, AGapWiderThanMaxGapSplitsARun) {
@@ -89,9 +93,10 @@ TEST(Segments, AGapWiderThanMaxGapSplitsARun) {
   ASSERT_EQ(runs.size(), 2U);
   EXPECT_EQ(runs[0].last_column, 9);
   EXPECT_EQ(runs[1].first_column, 13);
-  // Each sees the other across a long invalid stretch: counted as an edge (nothing continues it).
-  EXPECT_TRUE(runs[0].right_edge);
-  EXPECT_TRUE(runs[1].left_edge);
+  // Each sees the other at the same disparity across a long invalid stretch: what is in the gap
+  // is unknown (a blank patch of the same surface, or of a body's clothes).
+  EXPECT_EQ(runs[0].right, RunSide::kBlank);
+  EXPECT_EQ(runs[1].left, RunSide::kBlank);
 }
 
 TEST(Segments, ASlantedWallMakesRunsThatDoNotStandOut) {
@@ -103,8 +108,8 @@ TEST(Segments, ASlantedWallMakesRunsThatDoNotStandOut) {
   const auto runs = segment_similar_runs(dm1d, c);
   ASSERT_GE(runs.size(), 3U);
   for (std::size_t i = 1; i + 1 < runs.size(); ++i) {
-    EXPECT_FALSE(runs[i].left_edge) << i;
-    EXPECT_FALSE(runs[i].right_edge) << i;
+    EXPECT_EQ(runs[i].left, RunSide::kSmooth) << i;
+    EXPECT_EQ(runs[i].right, RunSide::kSmooth) << i;
   }
   // So none of them is an object (the map: every row is the ramp).
   cv::Mat d(100, 200, CV_32F);
@@ -171,10 +176,15 @@ TEST(LengthwiseObjects, TheWholeChainOnAHandMadeMap) {
   // The background (5 m) is beyond max_distance_m (4 m): not an object.
   c.max_distance_m = 6.0;
   c.max_width_m = 100.0;
-  // Now the background runs are near enough and wide enough, but they touch the image border on
-  // one side and a body on the other: a step and a border, so they stand out as well. That is
-  // why the default range stops at 4 m (config/stereo.yaml).
-  EXPECT_GT(find_lengthwise_objects(d, rig(640, 480), c).size(), 2U);
+  // Now the background runs are near enough and wide enough, but each is behind everything next
+  // to it (the border and a body, or two bodies): in front of nothing, so still not an object.
+  ObjectsTrace trace;
+  EXPECT_EQ(find_lengthwise_objects(d, rig(640, 480), c, &trace).size(), 2U);
+  ASSERT_EQ(trace.rejected.size(), 3U);
+  EXPECT_NE(trace.rejected[0].find("left border, right occluded"), std::string::npos)
+      << trace.rejected[0];
+  EXPECT_NE(trace.rejected[1].find("left occluded, right occluded"), std::string::npos)
+      << trace.rejected[1];
 }
 
 TEST(LengthwiseObjects, ConfigErrorsNameTheField) {

@@ -57,6 +57,7 @@ std::string describe(const Outcome& r) {
     s += fmt::format("  object columns {}..{}: {:.3f} m, {:.2f} deg, {:.2f} m wide\n",
                      o.segment.first_column, o.segment.last_column, o.distance_m, o.azimuth_deg,
                      o.width_m);
+  for (const auto& why : r.rejected) s += "  rejected " + why + "\n";
   return s;
 }
 
@@ -156,6 +157,47 @@ TEST_P(StereoScenes, AnEmptyRoomHasNoObjectsWhereverTheRobotLooks) {
   for (const double yaw : {0.0, 20.0, 40.0, 60.0, 80.0, 90.0, 120.0, 180.0, -45.0, -70.0}) {
     const auto r = run(cfg_, scene, yaw);
     EXPECT_TRUE(r.objects.empty()) << "yaw " << yaw << "\n" << describe(r);
+  }
+}
+
+TEST_P(StereoScenes, TheRoomsWallNextToAPersonIsNotAnObject) {
+  // Issue 11: paper 1's room, the body turned to ~71° towards B (1.3 m away at world 70°, 28 cm
+  // in front of the wall y = 3 m), so the wall is 1.5 m away with its nearest point at body
+  // ~+19°, next to the blind band. The piece of wall between the blind band and B is 0.2–1.2 m
+  // wide and 1.5 m away, but behind everything next to it: at every yaw no object but B.
+  const auto scene =
+      testing::make_scene({{1.3, 70.0, false, 17}}, 2005, 1.0, 0.12, testing::paper1_room());
+  for (const double yaw : {65.0, 68.0, 71.0, 74.0, 77.0}) {
+    const auto truth = testing::truth_of(scene, 0, 0.0, yaw);
+    const auto r = run(cfg_, scene, yaw);
+    for (const auto& o : r.objects) {
+      EXPECT_NEAR(o.distance_m, truth.distance_m, kDistanceTolerance * truth.distance_m) << yaw;
+      EXPECT_NEAR(o.azimuth_deg, truth.body_azimuth_deg, kAzimuthTolerance_deg) << yaw;
+    }
+    // B himself at the issue's yaw, with StereoBM (the configured matcher). So close to the wall
+    // B's step is near segments.edge_step_fraction (7 px, 14 % of his 51 px at yaw 71°):
+    // StereoSGBM's smoothing spreads it over his edge columns, below 12 %, and where his shirt
+    // has little texture a column takes the wall's median and splits his run, so at some yaws
+    // he is missed.
+    if (yaw == 71.0 && GetParam() == "bm") {
+      EXPECT_EQ(r.objects.size(), 1U) << describe(r);
+    }
+  }
+}
+
+TEST_P(StereoScenes, TwoPeopleWithTheRoomsWallBetweenThemAreTwoObjects) {
+  // Paper 1's room looking ahead (the crossing talkers' start, brought into the matched part of
+  // the view): A at 15°, 1.2 m, B at −15°, 2.0 m; between them the far wall, 2.6 m away, hidden
+  // by a person on both sides.
+  const auto scene = testing::make_scene({{1.2, 15.0, false, 1}, {2.0, -15.0, false, 2}}, 9, 1.0,
+                                         0.12, testing::paper1_room());
+  const auto r = run(cfg_, scene);
+  ASSERT_EQ(r.objects.size(), 2U) << describe(r);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto truth = testing::truth_of(scene, i);
+    EXPECT_NEAR(r.objects[i].distance_m, truth.distance_m, kDistanceTolerance * truth.distance_m)
+        << i;
+    EXPECT_NEAR(r.objects[i].azimuth_deg, truth.body_azimuth_deg, kAzimuthTolerance_deg) << i;
   }
 }
 

@@ -29,19 +29,45 @@ struct RectifiedRig {
   cv::Size image_size() const { return {rig.camera().width_px(), rig.camera().height_px()}; }
 };
 
+// What DM_1D holds next to one end of a run (the first values beyond it, past any columns without
+// a value), seen from the run. Disparity grows towards the camera, so a lower value beyond the
+// end is farther away.
+enum class RunSide {
+  kSmooth,    // within the step tolerance: the same surface goes on (a wall seen at a slant)
+  kInFront,   // farther by a step: the run stands out in front of what is beside it (a body)
+  kOccluded,  // nearer by a step: something in front hides the run there; the edge is the other's
+  kBorder,    // nothing beyond: the image's edge or the band left of the search range
+  kBlank,     // more than max_gap columns without a value, then about the run's disparity
+};
+
 // A run of similar disparity in the 1-D disparity map DM_1D (Eq. 10), columns inclusive.
 struct Segment {
   int first_column = 0;
   int last_column = 0;
   double disparity_px = 0.0;  // mean of D_l(i) over the run
-  // A disparity step (or the image border) on each side: the run stands out from what is next to
-  // it, as a body does against the room.
-  bool left_edge = false;
-  bool right_edge = false;
-  bool left_at_border = false;
-  bool right_at_border = false;
+  // What is beyond each end. A body stands out from the room: in front of what is next to it on
+  // one side at least, and nowhere continued smoothly by it.
+  RunSide left = RunSide::kSmooth;
+  RunSide right = RunSide::kSmooth;
   int width_px() const { return last_column - first_column + 1; }
 };
+
+// "in front", "occluded", ... (logs and test messages).
+inline const char* to_string(RunSide side) {
+  switch (side) {
+    case RunSide::kSmooth:
+      return "smooth";
+    case RunSide::kInFront:
+      return "in front";
+    case RunSide::kOccluded:
+      return "occluded";
+    case RunSide::kBorder:
+      return "border";
+    case RunSide::kBlank:
+      return "blank";
+  }
+  return "?";
+}
 
 // One lengthwise object (a person's torso, a pole): a segment of DM_1D with the pixels of its
 // columns whose disparity is the segment's, localised at their centre of gravity.

@@ -14,10 +14,13 @@
 // - a column needs a minimum fraction of valid pixels to have a D_l(i) at all;
 // - "similar" is within max(similar_px, similar_fraction · d) of the run's running mean, and a
 //   run may bridge a few columns without a value;
-// - a run is an object when it stands out: a disparity step (or the image border) at both ends,
-//   at least one a real step (a wall seen at a slant forms runs too, but they join the next run
-//   without a step), a width in metres within [min_width_m, max_width_m] and a distance within
-//   [min_distance_m, max_distance_m].
+// - a run is an object when it stands out: in front of what is beyond one of its ends at least
+//   (a step down to a farther surface, also across the occlusion shadow left of it), and at the
+//   other end in front too or with nothing known (the image border, a blank stretch, or a nearer
+//   surface hiding it) but never continued smoothly (a wall seen at a slant forms runs too, but
+//   they join the next run without a step; a piece of wall cut off by the border or by people in
+//   front of it is in front of nothing); with a width in metres within [min_width_m,
+//   max_width_m] and a distance within [min_distance_m, max_distance_m].
 
 #include <opencv2/core.hpp>
 #include <string>
@@ -62,7 +65,8 @@ ObjectsConfig load_objects_config(const config::Section& stereo);
 // than min_valid_fraction · height valid pixels.
 std::vector<float> column_disparities(const cv::Mat& disparity_px, const ObjectsConfig& config);
 
-// Runs of similar disparity in DM_1D, left to right, with their edge flags (before any filter).
+// Runs of similar disparity in DM_1D, left to right, with what is beyond each end (RunSide),
+// before any filter.
 std::vector<Segment> segment_similar_runs(const std::vector<float>& dm1d,
                                           const ObjectsConfig& config);
 
