@@ -39,6 +39,20 @@ inline std::uint16_t free_port() {
   return a.local_endpoint().port();
 }
 
+// `n` free ports, all different: each is held open until all are chosen (separate free_port()
+// calls may return one port twice, the kernel being free to hand it out again once released).
+inline std::vector<std::uint16_t> free_ports(std::size_t n) {
+  boost::asio::io_context io;
+  std::vector<boost::asio::ip::tcp::acceptor> held;
+  std::vector<std::uint16_t> ports;
+  for (std::size_t i = 0; i < n; ++i) {
+    held.emplace_back(
+        io, boost::asio::ip::tcp::endpoint{boost::asio::ip::make_address("127.0.0.1"), 0});
+    ports.push_back(held.back().local_endpoint().port());
+  }
+  return ports;
+}
+
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;

@@ -37,7 +37,9 @@ v1::SoundEvent sound_event(std::int64_t capture_ns) {
 
 TEST(SigAssociationNode, PublishesWorldFrameStreamsAndCountsLateEvents) {
   TempDir dir("association-node");
-  const auto port = [] { return std::to_string(sigtrack::testing::free_port()); };
+  const auto ports = sigtrack::testing::free_ports(4);  // distinct
+  std::size_t next_port = 0;
+  const auto port = [&] { return std::to_string(ports.at(next_port++)); };
   const fs::path key = fs::path(std::getenv("SIGTRACK_SOURCE_DIR")) / "config/dev.key";
   const auto deployment =
       dir.write("deployment.yaml",

@@ -21,7 +21,9 @@ using namespace std::chrono_literals;
 
 TEST(SigAttentionNode, AnswersSnapshotsWithMotorCommands) {
   TempDir dir("attention-node");
-  const auto port = [] { return std::to_string(sigtrack::testing::free_port()); };
+  const auto ports = sigtrack::testing::free_ports(3);  // distinct
+  std::size_t next_port = 0;
+  const auto port = [&] { return std::to_string(ports.at(next_port++)); };
   const fs::path key = fs::path(std::getenv("SIGTRACK_SOURCE_DIR")) / "config/dev.key";
   const auto deployment = dir.write(
       "deployment.yaml",

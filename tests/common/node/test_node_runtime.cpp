@@ -54,7 +54,8 @@ bool wait_until(const std::function<bool()>& cond, std::chrono::milliseconds tim
 }
 
 TEST(NodeRuntime, ClientClockSyncsToTheMasterDespiteOffsetAndDrift) {
-  const auto d = two_node_deployment(testing::free_port(), testing::free_port());
+  const auto ports = testing::free_ports(2);
+  const auto d = two_node_deployment(ports[0], ports[1]);
   auto& steady = clock::SteadyClock::instance();
   // The client's clock is 4.2 s behind and runs 200 ppm fast.
   clock::SkewedClock skewed(steady, -4'200'000'000LL, 200.0);
@@ -87,7 +88,8 @@ TEST(NodeRuntime, ClientClockSyncsToTheMasterDespiteOffsetAndDrift) {
 }
 
 TEST(NodeRuntime, StampsEventsAndPublishesStatus) {
-  const auto d = two_node_deployment(testing::free_port(), testing::free_port());
+  const auto ports = testing::free_ports(2);
+  const auto d = two_node_deployment(ports[0], ports[1]);
   auto ms = settings("association", d);
   ms.status_interval = 50ms;
   NodeRuntime sound(settings("sound", d));
@@ -131,7 +133,8 @@ TEST(NodeRuntime, StampsEventsAndPublishesStatus) {
 }
 
 TEST(NodeRuntime, StopIsRequestedAndAwaited) {
-  const auto d = two_node_deployment(testing::free_port(), testing::free_port());
+  const auto ports = testing::free_ports(2);
+  const auto d = two_node_deployment(ports[0], ports[1]);
   NodeRuntime rt(settings("association", d));
   rt.start();
   EXPECT_FALSE(rt.wait_for_stop(10ms));

@@ -156,6 +156,7 @@ class SigMotorNode : public ::testing::Test {
  protected:
   void SetUp() override {
     dir.write("test.key", "sig-motor-node-test-key-0123456789\n");
+    const auto ports = testing::free_ports(4);  // distinct
     const auto yaml = fmt::format(R"(time_master: motor
 auth: {{key_file: test.key}}
 nodes:
@@ -164,8 +165,7 @@ nodes:
   motor: {{host: 127.0.0.1, port: {}, subscribes: [attention, face]}}
   viewer: {{host: 127.0.0.1, port: {}, subscribes: [motor]}}
 )",
-                                  testing::free_port(), testing::free_port(), testing::free_port(),
-                                  testing::free_port());
+                                  ports[0], ports[1], ports[2], ports[3]);
     deployment_file = dir.write("deployment.yaml", yaml);
     deployment = config::load_deployment_file(deployment_file);
     key = config::load_shared_key(deployment.auth);

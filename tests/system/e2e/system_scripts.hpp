@@ -37,11 +37,13 @@ inline fs::path private_deployment(const fs::path& dir) {
   std::string text = read_file(config / "deployment.yaml");
   std::string out;
   const std::regex port(R"(port:\s*\d+)");
+  const auto ports = free_ports(static_cast<std::size_t>(
+      std::distance(std::sregex_iterator(text.begin(), text.end(), port), std::sregex_iterator())));
   auto it = std::sregex_iterator(text.begin(), text.end(), port);
-  std::size_t last = 0;
+  std::size_t last = 0, next = 0;
   for (; it != std::sregex_iterator(); ++it) {
     out += text.substr(last, static_cast<std::size_t>(it->position()) - last);
-    out += "port: " + std::to_string(free_port());
+    out += "port: " + std::to_string(ports[next++]);
     last = static_cast<std::size_t>(it->position() + it->length());
   }
   out += text.substr(last);

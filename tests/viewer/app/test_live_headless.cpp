@@ -25,8 +25,9 @@ using namespace std::chrono_literals;
 
 TEST(ViewerLive, SubscribesDrawsAndWritesPngOnSignal) {
   TempDir dir("viewer-live");
-  const auto viewer_port = sigtrack::testing::free_port();
-  const auto probe_port = sigtrack::testing::free_port();
+  const auto ports = sigtrack::testing::free_ports(2);
+  const auto viewer_port = ports[0];
+  const auto probe_port = ports[1];
   const fs::path key = fs::path(std::getenv("SIGTRACK_SOURCE_DIR")) / "config/dev.key";
   const auto deployment =
       dir.write("deployment.yaml",
