@@ -49,7 +49,8 @@ audition:
   # the distance to the NEAREST integer, since floor() rejects overtones just below a multiple.
   harmonicity_tolerance: 0.06
   # Harmonic grouping (ours, audition/harmonics/harmonics.hpp): speech F0 range, a group needs 3
-  # harmonics, several groups (talkers) per frame.
+  # harmonics, several groups (talkers) per frame. masked_slots_not_missing: whether a slot that
+  # holds another group's peak is spared the missing penalty (off; harmonics_config.hpp says why).
   harmonics:
     f0_min_hz: 80
     f0_max_hz: 400
@@ -57,6 +58,7 @@ audition:
     max_harmonic_number: 40
     max_subharmonic: 3
     missing_harmonic_penalty: 0.5
+    masked_slots_not_missing: false
     prior_bonus: 1.0
     prior_tolerance: 0.15
     min_score: 2.0

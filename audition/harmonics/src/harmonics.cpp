@@ -32,7 +32,8 @@ class Grouper {
         config_(config),
         free_(peaks.size(), true),
         slot_(static_cast<std::size_t>(config.max_harmonic_number) + 1, -1),
-        slot_distance_(slot_.size(), 0.0) {}
+        slot_distance_(slot_.size(), 0.0),
+        masked_(slot_.size(), false) {}
 
   std::vector<HarmonicGroup> run(std::span<const double> prior_f0_hz) {
     priors_ = prior_f0_hz;
@@ -94,18 +95,24 @@ class Grouper {
     candidates_.resize(out);
   }
 
-  // Fills slot_ with the nearest free peak per harmonic number of f0; returns the count.
+  // Fills slot_ with the nearest free peak per harmonic number of f0; returns the count. With
+  // masked_slots_not_missing, masked_[n] says a peak an earlier group took lies within the
+  // tolerance of harmonic n: that harmonic may be there, hidden under the other voice's partial.
   int fill_slots(double f0) {
     std::fill(slot_.begin(), slot_.end(), -1);
+    std::fill(masked_.begin(), masked_.end(), false);
     const double tol = config_.harmonicity_tolerance;
     const int max_n = config_.max_harmonic_number;
     int count = 0;
     for (std::size_t j = 0; j < peaks_.size(); ++j) {
-      if (!free_[j]) continue;
       const NearestHarmonic h = nearest_harmonic(peaks_[j].frequency_hz / f0);
       if (h.number > max_n) break;  // peaks ascend: every later one is above max_n too
       if (h.number < 1 || h.distance > tol) continue;
       const auto n = static_cast<std::size_t>(h.number);
+      if (!free_[j]) {
+        masked_[n] = config_.masked_slots_not_missing;
+        continue;
+      }
       if (slot_[n] < 0) {
         ++count;
       } else if (h.distance >= slot_distance_[n]) {
@@ -136,7 +143,8 @@ class Grouper {
     // Slots from the lowest one in the band to the highest found that hold no peak.
     const int lowest = std::max(1, static_cast<int>(std::ceil(config_.band_min_hz / f0)));
     for (int n = lowest; n < highest; ++n) {
-      if (slot_[static_cast<std::size_t>(n)] < 0) ++c.missing;
+      const auto k = static_cast<std::size_t>(n);
+      if (slot_[k] < 0 && !masked_[k]) ++c.missing;
     }
     c.score = c.count - config_.missing_harmonic_penalty * c.missing;
     if (c.score < config_.min_score) return c;
@@ -200,6 +208,7 @@ class Grouper {
   std::vector<bool> free_;
   std::vector<int> slot_;  // per harmonic number: index of the peak, -1 for none
   std::vector<double> slot_distance_;
+  std::vector<bool> masked_;  // per harmonic number: an earlier group's peak fits it
   std::vector<double> candidates_;
 };
 

@@ -66,6 +66,7 @@ HarmonicsConfig load_harmonics_config(const config::Section& audition) {
     g.max_subharmonic = s->get_in_range<int>("max_subharmonic", g.max_subharmonic, 1, 16);
     g.missing_harmonic_penalty =
         s->get_in_range<double>("missing_harmonic_penalty", g.missing_harmonic_penalty, 0.0, 100.0);
+    g.masked_slots_not_missing = s->get("masked_slots_not_missing", g.masked_slots_not_missing);
     g.prior_bonus = s->get_in_range<double>("prior_bonus", g.prior_bonus, 0.0, 100.0);
     g.prior_tolerance = s->get_in_range<double>("prior_tolerance", g.prior_tolerance, 0.0, 0.999);
     g.min_score = s->get_in_range<double>("min_score", g.min_score, -1000.0, 1000.0);

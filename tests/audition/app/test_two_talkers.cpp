@@ -128,14 +128,23 @@ class TwoTalkers : public ::testing::TestWithParam<Condition> {};
 // default method, harmonic_srp). The scene must give the test something to count: the voicing
 // rule finds blocks where both are voiced (over a second of them).
 // NOT MET YET (pipeline of 2026-12-13 evening, with the voicing hold-back; harmonic_srp / paper /
-// GCC-PHAT on the same events, of 80 blocks where both are voiced):
+// GCC-PHAT on the same events, of 80 blocks where both are voiced; unchanged 2026-12-13 night):
 //   KEMAR scenes, sphere model:  SNR 20 dB 30.0 / 16.2 / 18.8 %, SNR 10 dB 17.5 / 6.2 / 13.8 %
 //   sphere scenes, KEMAR model:  SNR 20 dB 33.8 / 25.0 / 15.0 %, SNR 10 dB 20.0 / 10.0 / 11.2 %
-// (the same morning, without the hold-back: harmonic_srp 21.2 / 10.0 / 20.0 / 8.8 %). The limit
-// is still coverage: the talkers have an event in 47-62 % of their voiced blocks (pooled; one
-// talker alone: 80-94 %), both at once far less; the pair (-50, +10) is nearly never both reported
-// (the woman at -50 deg is placed within +-10 deg in 12-22 % of her blocks). Held by
-// BothReportedAtLeastToday and HarmonicSrpErrsLessThanThePaperMethod.
+// The grouping does find two groups at once (unit tests), but in the frames where the clean
+// recordings of both voices are periodic (autocorrelation), a voice has 4 or more peaks on its
+// comb in only a third: its partials stay below the peaks' threshold over the room's floor
+// (harmonic_srp, both reported, with peaks.min_snr_db 4 instead of 8: 44 / 31 / 44 / 38 %; with
+// noise_floor.cap_above_min_db 6 instead of 20: 50 / 31 / 51 / 30 %). The two voices' F0s are
+// close (both mostly 170-260 Hz; within 15 % of each other in 46 % of those frames). Measured
+// with the grouping's and the gate's keys: F0 candidates from harmonics 1-6
+// (harmonics.max_subharmonic 6) and a 2-frame gate (voicing.min_track_frames 2) give 41.2 / 28.7
+// / 40.0 / 27.5 % (paper 28.7 / 12.5 / 27.5 / 11.2 %) with the one-talker and false-event tests
+// still met, but raise the paper method's false sources and error in the 4-channel motor-noise
+// scenes past test_motor_noise.cpp's guards (KEMAR scenes 94 false sources per 10 s against 74
+// allowed; sphere scenes 11.6 deg against 6.2), so they are not shipped; min_f0_separation 0.06
+// and masked slots move these figures by a few blocks only. Held by BothReportedAtLeastToday
+// and HarmonicSrpErrsLessThanThePaperMethod.
 TEST_P(TwoTalkers, DISABLED_BothReportedInAtLeast70PercentOfBlocksWhereBothSpeak) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.srp.both_voiced_blocks, 10U);

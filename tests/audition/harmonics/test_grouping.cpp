@@ -105,6 +105,37 @@ TEST(Grouping, TwoTalkersAtOnceGiveTwoGroupsWithTheirF0s) {
   for (const double f : used) EXPECT_EQ(used.count(f), 1U) << f;
 }
 
+TEST(Grouping, AManAndAWomanAtOnceGiveTwoGroupsThoughTheirCombsCross) {
+  // A man at 110 Hz (27 harmonics to 2970 Hz) and a woman at 197 Hz (15 harmonics to 2955 Hz)
+  // at once. Three of the woman's harmonics lie within one 11.7 Hz bin of one of the man's and
+  // make one peak with it, placed at the man's: 985 with 990, 1970 with 1980 and 2758 with
+  // 2750 Hz (9, 18 and 25 x 110).
+  std::vector<SpectralPeak> peaks = harmonics_of(110.0, 1, 27);
+  for (int n = 1; n <= 15; ++n) {
+    if (n == 5 || n == 10 || n == 14) continue;  // 985, 1970, 2758 Hz: inside 990, 1980, 2750
+    peaks.push_back(peak_at(n * 197.0));
+  }
+  peaks = sorted(peaks);
+  // The paper's rule as shipped (masked slots count as missing), and with masked slots.
+  GroupingConfig masked;
+  masked.masked_slots_not_missing = true;
+  for (const GroupingConfig& config : {GroupingConfig{}, masked}) {
+    SCOPED_TRACE(config.masked_slots_not_missing ? "masked slots" : "default");
+    const auto groups = group_harmonics(peaks, config);
+    ASSERT_EQ(groups.size(), 2U);
+    // The fuller comb first: 110 Hz with all 27 harmonics (no 197-Hz harmonic is within its
+    // 0.06 x 110 = 6.6 Hz: the nearest, 1773 against 1760 Hz, is 13 Hz off).
+    EXPECT_NEAR(groups[0].f0_hz, 110.0, 1e-9);  // exact harmonics: exact least squares
+    EXPECT_EQ(groups[0].harmonics.size(), 27U);
+    EXPECT_NEAR(groups[1].f0_hz, 197.0, 1e-9);
+    EXPECT_EQ(groups[1].harmonics.size(), 12U);
+    // Slots 5, 10 and 14 of 197 Hz hold the first group's 990, 1980 and 2750 Hz (5.03, 10.05
+    // and 13.96 x 197: within 0.06). Counted missing: 12 - 0.5 x 3 = 10.5; masked by the other
+    // voice: 12 - 0 = 12.
+    EXPECT_NEAR(groups[1].score, config.masked_slots_not_missing ? 12.0 : 10.5, 1e-12);
+  }
+}
+
 TEST(Grouping, TheSubOctaveOfAComplexDoesNotWin) {
   // Harmonics of 200 Hz: 100 Hz explains them too (as its even harmonics) but misses every odd
   // slot: score 14 - 0.5 * 14 = 7 < 14.

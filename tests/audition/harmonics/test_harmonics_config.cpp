@@ -29,6 +29,7 @@ audition:
     max_harmonic_number: 40
     max_subharmonic: 3
     missing_harmonic_penalty: 0.5
+    masked_slots_not_missing: false
     prior_bonus: 1.0
     prior_tolerance: 0.15
     min_score: 2.0
@@ -63,6 +64,7 @@ TEST(HarmonicsConfig, TheProposedBlockHoldsTheDefaultsAndEveryKeyIsRead) {
   EXPECT_EQ(g.max_harmonic_number, d.grouping.max_harmonic_number);
   EXPECT_EQ(g.max_subharmonic, d.grouping.max_subharmonic);
   EXPECT_EQ(g.missing_harmonic_penalty, d.grouping.missing_harmonic_penalty);
+  EXPECT_EQ(g.masked_slots_not_missing, d.grouping.masked_slots_not_missing);
   EXPECT_EQ(g.prior_bonus, d.grouping.prior_bonus);
   EXPECT_EQ(g.prior_tolerance, d.grouping.prior_tolerance);
   EXPECT_EQ(g.min_score, d.grouping.min_score);

@@ -7,11 +7,13 @@
 // (2.95 F0 gives 0.95 and is rejected, 3.05 F0 gives 0.05 and is accepted). An integer multiple
 // is meant, so we measure the distance to the NEAREST integer, |F_n/F_0 - round(F_n/F_0)|.
 //
-// Several groups at once (two people talking together): candidates F0 are the peaks divided by
-// 1..max_subharmonic (and any prior F0s, e.g. the tracks' last ones) within [f0_min, f0_max];
+// Several groups at once (two people talking together): candidates F0 are the free peaks divided
+// by 1..max_subharmonic (and any prior F0s, e.g. the tracks' last ones) within [f0_min, f0_max];
 // each candidate collects, per harmonic number, the nearest free peak within the tolerance, its
 // F0 is refined by least squares (F0 = sum n f_n / sum n^2) and the peaks collected again; it
-// scores (harmonics found) - penalty * (slots missing), plus prior_bonus near a prior F0. The
+// scores (harmonics found) - penalty * (slots missing), plus prior_bonus near a prior F0; a slot
+// with no free peak but a peak an earlier group took within the tolerance is masked by that
+// voice, not missing (masked_slots_not_missing, off by default: crossing combs of two voices). The
 // best candidate that has min_harmonics peaks, a score (without the bonus) of min_score and a
 // lowest harmonic <= max_lowest_harmonic becomes a group and takes its peaks (each peak belongs
 // to at most one group); one within min_f0_separation of an earlier group's F0 is a duplicate

@@ -18,11 +18,23 @@ struct GroupingConfig {
   int min_harmonics = 3;
   // Ours: harmonic numbers above this are not grouped (3 kHz / 80 Hz = 37).
   int max_harmonic_number = 40;
-  // Ours: F0 candidates are each peak divided by 1..3 (a weak or filtered fundamental).
+  // Ours: F0 candidates are each peak divided by 1..3 (a weak or filtered fundamental). With a
+  // second voice a voice's low harmonics are often a few Hz off its comb (pulled by the other's
+  // partial in the same 11.7 Hz main lobe), so a candidate from them misses its upper harmonics
+  // (1 % off is a 0.06 miss at harmonic 6); 1..6 finds those combs (two talkers both reported at
+  // SNR 10 dB 17.5 -> 28.7 % with min_track_frames 2) but adds false sources in the 4-channel
+  // motor-noise scenes (test_motor_noise.cpp), so 3 stays.
   int max_subharmonic = 3;
   // Ours: a candidate scores (harmonics found) - penalty * (harmonic slots missing between the
   // band's lowest and its highest found): F0/2 finds the same peaks but misses every other slot.
   double missing_harmonic_penalty = 0.5;
+  // Ours: when true, a slot that holds no free peak but a peak an earlier group of the frame
+  // took (within the tolerance) is not "missing": two voices talking together hide each other's
+  // partials where their combs cross, and a second voice need not pay for the first one's peaks.
+  // Off: on the two-talker scenes it changes little (both reported 30.0 / 17.5 / 32.5 / 21.2 %
+  // against 30.0 / 17.5 / 33.8 / 20.0 %) and it moves the paper method's error in the 4-channel
+  // motor-noise scenes past its guard (10.7 deg against 10.2 allowed).
+  bool masked_slots_not_missing = false;
   // Ours: a candidate within prior_tolerance (relative) of a prior F0 (a live track's) scores
   // prior_bonus more: a voice keeps its F0 rather than flip an octave on one weak frame.
   double prior_bonus = 1.0;
@@ -59,7 +71,10 @@ struct TrackingConfig {
 // onset, SNR and continuity)" (issue 4). A track is voiced when all three hold.
 struct VoicingConfig {
   // Continuity (ours): at least 3 frames with a group (90 ms at 30 ms cycles; a syllable's
-  // voiced part is longer, a chance fit of noise peaks rarely lasts 3 frames).
+  // voiced part is longer, a chance fit of noise peaks rarely lasts 3 frames). 2 frames reports
+  // both of two talkers far more often (30 -> 41 % with max_subharmonic 6, the voice talking
+  // over another loses its group every few frames) and silence, noise and hum still give no
+  // false event, but the motor-noise scenes get more false sources (test_motor_noise.cpp).
   int min_track_frames = 3;
   // SNR (ours): the evidence window's harmonic power over the floor under it, at least 12 dB.
   double min_snr_db = 12.0;
@@ -93,8 +108,9 @@ struct HarmonicsConfig {
 void validate(const HarmonicsConfig& config);
 
 // Reads `audition`: harmonicity_tolerance, peaks.min_hz, harmonics.{f0_min_hz, f0_max_hz,
-// min_harmonics, max_harmonic_number, max_subharmonic, missing_harmonic_penalty, prior_bonus,
-// prior_tolerance, min_score, max_lowest_harmonic, min_f0_separation, max_groups},
+// min_harmonics, max_harmonic_number, max_subharmonic, missing_harmonic_penalty,
+// masked_slots_not_missing, prior_bonus, prior_tolerance, min_score, max_lowest_harmonic,
+// min_f0_separation, max_groups},
 // tracks.{continuity_tolerance, max_gap_frames, evidence_window_ms}, voicing.{min_track_frames,
 // min_snr_db, onset_min_rise_db, onset_frames, hold_back_ms}, separation.{half_width_bins}. Absent
 // keys keep the defaults. Throws config::ConfigError at the offending key.
