@@ -82,6 +82,21 @@ TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
   expect_aim(scene_score("paper1-fig5-two-speakers"));
 }
 
+// Paper 1 §5's "alternative talking of four speakers" (our numbers: the paper gives none). Not
+// met: measured 0.775 / 0.822 / 7 ID switches. Several of the switches are re-identification
+// renaming a track once its face is confirmed, which the scorer counts as a switch; the others
+// are a talker's new sound stream at each of their turns before it joins the person's
+// association. Held at today's level by FourInTurnHoldsTheMeasuredBound.
+TEST(ReplayAim, DISABLED_Paper1FourInTurnMeetsTheAim) {
+  expect_aim(scene_score("paper1-four-in-turn"));
+}
+TEST(ReplayAim, FourInTurnHoldsTheMeasuredBound) {
+  const auto& r = scene_score("paper1-four-in-turn");
+  EXPECT_GE(r.mota, 0.75);       // measured 0.775, less 0.02 as for the other scenes
+  EXPECT_GE(r.idf1, 0.80);       // measured 0.822
+  EXPECT_LE(r.id_switches, 8U);  // measured 7
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, Replay, ::testing::ValuesIn(kMeasured), [](const auto& p) {
   std::string n = p.param.scene;
   for (auto& c : n)
