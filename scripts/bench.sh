@@ -125,7 +125,8 @@ EOF
   echo "   (wall: the whole process, start-up included; loop: sig-sound's own figure for reading,"
   echo "   processing and writing, from its last log line)"
   tmp=$(mktemp -d)
-  for run in "paper epipolar jsonl" "paper sphere jsonl" "paper sphere siglog" "paper sofa jsonl" \
+  for run in "harmonic_srp sphere jsonl" "harmonic_srp sphere siglog" "paper epipolar jsonl" \
+             "paper sphere jsonl" "paper sphere siglog" "paper sofa jsonl" \
              "gcc_phat sphere jsonl" "gcc_phat sofa jsonl"; do
     set -- $run
     start=$(date +%s.%N)
