@@ -46,8 +46,6 @@ if [ -z "${SIG_DATA_DIR:-}" ] && [ -d ../shared ]; then
   SIG_DATA_DIR=$(realpath ../shared)
 fi
 export SIG_DATA_DIR=${SIG_DATA_DIR:-}
-targets=(sig-sound sig-face sig-speaker sig-stereo sig-association sig-attention sig-motor
-  sig-viewer sig-bag sig-scene sig-score)
 
 die() {
   echo "demo: $*" >&2
@@ -55,15 +53,9 @@ die() {
 }
 
 if [ -z "${SIGTRACK_DEMO_SKIP_SETUP:-}" ]; then bash scripts/setup.sh; fi
-if [ -n "${SIGTRACK_DEMO_BIN:-}" ]; then
-  bin=$(realpath "$SIGTRACK_DEMO_BIN")
-else
-  [ -f "$build/build.ninja" ] ||
-    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build "$build" --target "${targets[@]}" -j "$(nproc)" || die "the build failed (see above)"
-  bin=$root/$build/bin
-fi
-for t in "${targets[@]}"; do [ -x "$bin/$t" ] || die "$bin/$t is missing (the build failed?)"; done
+# shellcheck source=scripts/lib/executables.sh
+source "$root/scripts/lib/executables.sh"
+find_executables "${SIGTRACK_DEMO_BIN:-}" "$build"
 
 echo
 echo "== executables ($bin)"

@@ -88,19 +88,9 @@ else
 fi
 
 # ---------------------------------------------------------------- executables
-targets=(sig-sound sig-face sig-speaker sig-stereo sig-association sig-attention sig-motor
-  sig-viewer sig-bag sig-scene sig-score)
-if [ -n "${SIGTRACK_BIN:-}" ]; then
-  bin=$(realpath "$SIGTRACK_BIN")
-else
-  build=${SIGTRACK_BUILD_DIR:-build}
-  [ -f "$build/build.ninja" ] ||
-    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build "$build" --target "${targets[@]}" -j "$(nproc)" >/dev/null ||
-    die "the build failed (run: cmake --build $build --target ${targets[*]})"
-  bin=$root/$build/bin
-fi
-for t in "${targets[@]}"; do [ -x "$bin/$t" ] || die "$bin/$t is missing (the build failed?)"; done
+# shellcheck source=scripts/lib/executables.sh
+source "$root/scripts/lib/executables.sh"
+find_executables "${SIGTRACK_BIN:-}" "${SIGTRACK_BUILD_DIR:-build}" --quiet
 
 # shellcheck source=scripts/lib/nodes.sh
 source "$root/scripts/lib/nodes.sh"

@@ -34,17 +34,14 @@ die() {
 }
 [ "$(id -u)" -eq 0 ] || die "needs root (ip netns, nft)"
 command -v nft >/dev/null || die "needs nftables (scripts/setup.sh installs it)"
+# shellcheck source=scripts/lib/executables.sh
+source "$root/scripts/lib/executables.sh"
+find_executables "" "$build" --quiet
 relay=$root/$build/tests/faults/faults_delay_relay
 if [ ! -x "$relay" ]; then
   cmake --build "$build" --target faults_delay_relay -j "$(nproc)" >/dev/null ||
     die "cannot build faults_delay_relay in $build"
 fi
-bin=$root/$build/bin
-for t in sig-sound sig-face sig-speaker sig-stereo sig-association sig-attention sig-motor \
-  sig-viewer sig-bag sig-scene sig-score; do
-  [ -x "$bin/$t" ] || cmake --build "$build" --target "$t" -j "$(nproc)" >/dev/null ||
-    die "cannot build $t in $build"
-done
 
 deployment=$root/config/deployment.yaml
 sensor_ports=$(for n in sound face speaker stereo; do
