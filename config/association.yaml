@@ -74,6 +74,11 @@ association:
     # ended track's id (re-identification of a person who was silent and out of sight; 0: off).
     identity_memory_ms: 60000
     identity_min_vote_ratio: 2     # ours: a face names a track when its name has 2x the runner-up's votes
+    identity_from_speaker: true    # ours: a speaker stream names a track no face names (same ratio)
+    identity_speaker_min_events: 2 # ours: ...once it has 2 events (one speaker-ID event misleads)
+    # Ours: before a name tells, a new track takes the id of the one ended named track whose last
+    # position is within the sound-face gate and whose voice (F0 1:1) or face ID it has.
+    identity_by_place: true
 
   # Paper 1: deassociated when one side "has not been found for more than 3 sec", or when the
   # directions differ by "more than 30 degree for 3 sec".

@@ -98,6 +98,10 @@ AssociationSettings load_association_settings(const config::Section& a) {
         ar->get_in_range<double>("identity_memory_ms", r.identity_memory_ms, 0.0, 8.64e7);
     r.identity_min_vote_ratio =
         ar->get_in_range<double>("identity_min_vote_ratio", r.identity_min_vote_ratio, 1.0, 1e6);
+    r.identity_from_speaker = ar->get<bool>("identity_from_speaker", r.identity_from_speaker);
+    r.identity_speaker_min_events = ar->get_in_range<int>("identity_speaker_min_events",
+                                                          r.identity_speaker_min_events, 1, 1000);
+    r.identity_by_place = ar->get<bool>("identity_by_place", r.identity_by_place);
   }
   if (const auto de = a.optional_section("deassociation")) {
     d.missing_ms = de->get_in_range<double>("missing_ms", d.missing_ms, 0.0, 6e5);

@@ -389,6 +389,13 @@ double Stream::sound_azimuth_mismatch_deg(const Observation& o) const {
   // Here: the nearer candidate (as world_azimuth_for picks it); there: either on the other line.
   double d =
       std::min(azimuth_distance_deg(predicted, front), azimuth_distance_deg(predicted, back));
+  // The other line and the front-back track stand for a source heard while the body turns. A
+  // stream without events for longer than a live stream's keep-alive (a dormant association
+  // member) is matched by where it was only: its mirror, held since its last event, meets the
+  // mirror of any other source the turn carries past it (2ψ − φ: the four-in-turn replay gave a
+  // silent talker's stream the next talker's voice 35° away that way).
+  if (static_cast<double>(o.time_ns - last_event_ns_) > settings_->stream_keepalive_ms * 1e6)
+    return d;
   if (const Position other = other_side_position_at(o.time_ns); other.located())
     d = std::min({d, azimuth_distance_deg(other.azimuth_deg, front),
                   azimuth_distance_deg(other.azimuth_deg, back)});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 namespace sigtrack::association {
 namespace {
@@ -537,6 +538,9 @@ void Associator::reidentify(Nanos t_ns) {
     Stream* stream = nullptr;
     std::string name;
     std::uint64_t id() const { return association != nullptr ? association->id : stream->id(); }
+    Nanos start_ns() const {
+      return association != nullptr ? association->start_ns : stream->start_ns();
+    }
     void set_id(std::uint64_t id) const {
       if (association != nullptr)
         association->id = id;
@@ -545,8 +549,15 @@ void Associator::reidentify(Nanos t_ns) {
     }
   };
   const double ratio = settings_.association.identity_min_vote_ratio;
-  const auto face_name = [ratio](const Stream& s) -> std::string {
-    if (s.modality() != Modality::kFace || !s.confirmed() || s.ended()) return "";
+  // A face names its track; a speaker stream (speaker ID, paper 2 §3.3) names a track that no
+  // face names, if identity_from_speaker: a talker back after a silence out of sight is
+  // re-identified by voice as soon as speaker ID tells, not only once the camera sees them.
+  const auto min_speaker_events =
+      static_cast<std::uint64_t>(std::max(1, settings_.association.identity_speaker_min_events));
+  const auto stream_name = [&](const Stream& s, Modality by) -> std::string {
+    if (s.modality() != by || !s.confirmed() || s.ended()) return "";
+    // One speaker-ID event names the wrong person far more often than one face does (ours).
+    if (by == Modality::kSpeaker && s.events() < min_speaker_events) return "";
     const auto labels = s.labels();
     if (labels.empty() || labels.front().name == "unknown") return "";
     if (labels.size() > 1 && !(labels[0].probability >= ratio * labels[1].probability)) return "";
@@ -565,20 +576,111 @@ void Associator::reidentify(Nanos t_ns) {
     tracks.push_back(Track{nullptr, sp.get(), ""});
     track_of_key[sp->key()] = tracks.size() - 1;
   }
-  const auto name_track = [&](const Stream& s, std::size_t t) {
-    if (tracks[t].name.empty()) tracks[t].name = face_name(s);
-  };
-  for (const auto& sp : formation_.streams()) {
-    if (const auto it = track_of_key.find(sp->key()); it != track_of_key.end()) {
-      name_track(*sp, it->second);
-    } else if (const auto j = joining_.find(sp->key()); j != joining_.end()) {
-      if (const auto t = track_of_key.find(j->second.target_key); t != track_of_key.end())
-        name_track(*sp, t->second);
+  const auto name_tracks = [&](Modality by) {
+    for (const auto& sp : formation_.streams()) {
+      std::size_t t = tracks.size();
+      if (const auto it = track_of_key.find(sp->key()); it != track_of_key.end()) {
+        t = it->second;
+      } else if (const auto j = joining_.find(sp->key()); j != joining_.end()) {
+        if (const auto tt = track_of_key.find(j->second.target_key); tt != track_of_key.end())
+          t = tt->second;
+      }
+      if (t < tracks.size() && tracks[t].name.empty()) tracks[t].name = stream_name(*sp, by);
     }
-  }
+  };
+  name_tracks(Modality::kFace);
+  if (settings_.association.identity_from_speaker) name_tracks(Modality::kSpeaker);
   std::unordered_map<std::uint64_t, std::size_t> live_ids;
   for (std::size_t i = 0; i < tracks.size(); ++i) live_ids[tracks[i].id()] = i;
+  std::set<std::string> live_names;
+  for (const auto& tr : tracks) {
+    if (!tr.name.empty()) live_names.insert(tr.name);
+    if (const auto it = identities_.find(tr.id()); it != identities_.end())
+      live_names.insert(it->second.name);
+  }
+  // Where a track is (and, heard only, where its mirror behind the ears would be), its voice, and
+  // the best face ID (else speaker ID) of its streams: no vote ratio, a hint and not a name.
+  struct Cues {
+    double azimuth_deg = kNaN;
+    double mirror_azimuth_deg = kNaN;
+    double voice_f0_hz = 0.0;
+    std::string face, speaker;
+    bool seen = false;
+  };
+  const auto cues_of = [&](const Track& tr) {
+    Cues c;
+    const auto take = [&c, t_ns](const Stream& s) {
+      if (s.ended()) return;
+      std::string* hint = s.modality() == Modality::kFace      ? &c.face
+                          : s.modality() == Modality::kSpeaker ? &c.speaker
+                                                               : nullptr;
+      if (hint != nullptr && hint->empty())
+        if (const auto labels = s.labels(); !labels.empty()) *hint = labels.front().name;
+      if (s.modality() == Modality::kFace || s.modality() == Modality::kStereo) c.seen = true;
+      if (s.modality() == Modality::kSound && std::isnan(c.mirror_azimuth_deg))
+        c.mirror_azimuth_deg = s.other_side_position_at(t_ns).azimuth_deg;
+    };
+    if (tr.association != nullptr) {
+      c.azimuth_deg = tr.association->position.azimuth_deg;
+      c.voice_f0_hz = tr.association->voice_f0_hz;
+      for (const auto k : tr.association->members)
+        if (const Stream* m = formation_.find(k)) take(*m);
+    } else {
+      c.azimuth_deg = tr.stream->position_at(t_ns).azimuth_deg;
+      c.voice_f0_hz = tr.stream->f0_hz();
+      take(*tr.stream);
+    }
+    if (c.seen) c.mirror_azimuth_deg = kNaN;  // a camera sees it: in front
+    return c;
+  };
+  const auto& f = settings_.formation;
+  const double place_gate_deg = settings_.association.sound_face_max_azimuth_diff_deg;
+  const double young_ns = settings_.association.window_ms * 1e6;
   bool renamed = false;
+  if (settings_.association.identity_by_place) {
+    for (auto& tr : tracks) {
+      if (!tr.name.empty() || identities_.contains(tr.id())) continue;
+      if (static_cast<double>(t_ns - tr.start_ns()) > young_ns) continue;  // not new
+      const Cues c = cues_of(tr);
+      if (std::isnan(c.azimuth_deg)) continue;
+      std::uint64_t found = 0;
+      int candidates = 0;
+      for (const auto& [oid, ident] : identities_) {
+        if (live_ids.contains(oid) || live_names.contains(ident.name)) continue;
+        const double gone_ns = static_cast<double>(t_ns - ident.last_ns);
+        if (gone_ns <= settings_.association.sync_interval_ms * 1e6 || gone_ns > memory_ns)
+          continue;
+        if (std::isnan(ident.last_azimuth_deg)) continue;
+        const bool here =
+            azimuth_distance_deg(ident.last_azimuth_deg, c.azimuth_deg) <= place_gate_deg;
+        // A voice heard only may come from its mirror behind the ears: someone there counts too.
+        const bool mirror =
+            !std::isnan(c.mirror_azimuth_deg) &&
+            azimuth_distance_deg(ident.last_azimuth_deg, c.mirror_azimuth_deg) <= place_gate_deg;
+        if (!here && !mirror) continue;
+        const bool same_voice =
+            c.voice_f0_hz > 0.0 && ident.voice_f0_hz > 0.0 &&
+            harmonic_mismatch(c.voice_f0_hz, ident.voice_f0_hz, 1, f.harmonic_tolerance) >= 0.0;
+        const bool same_name = ident.name == (c.face.empty() ? c.speaker : c.face);
+        // Whoever stood at the mirror may be the one heard, unless their voice is known to be
+        // another: not telling who.
+        if (here && (same_voice || same_name)) {
+          found = oid;
+          ++candidates;
+        } else if (mirror && (same_voice || same_name || !(ident.voice_f0_hz > 0.0))) {
+          // Whoever stood at the mirror may be the one heard, unless their voice is known to be
+          // another: not telling who.
+          ++candidates;
+        }
+      }
+      if (candidates != 1 || found == 0) continue;  // nobody, or not telling who
+      live_ids.erase(tr.id());
+      tr.set_id(found);
+      live_ids[found] = 0;
+      live_names.insert(identities_[found].name);
+      renamed = true;
+    }
+  }
   for (auto& tr : tracks) {
     if (tr.name.empty()) continue;
     const std::uint64_t id = tr.id();
@@ -610,12 +712,19 @@ void Associator::reidentify(Nanos t_ns) {
     renamed = true;
   }
   for (const auto& tr : tracks) {
+    auto it = identities_.find(tr.id());
     if (tr.name.empty()) {
       // A track keeps its name while it lives (a face that left its association named it).
-      if (auto it = identities_.find(tr.id()); it != identities_.end()) it->second.last_ns = t_ns;
-      continue;
+      if (it == identities_.end()) continue;
+    } else if (it == identities_.end()) {
+      it = identities_.emplace(tr.id(), Identity{tr.name}).first;
+    } else {
+      it->second.name = tr.name;
     }
-    identities_[tr.id()] = Identity{tr.name, t_ns};
+    it->second.last_ns = t_ns;
+    const Cues c = cues_of(tr);
+    if (!std::isnan(c.azimuth_deg)) it->second.last_azimuth_deg = c.azimuth_deg;
+    if (c.voice_f0_hz > 0.0) it->second.voice_f0_hz = c.voice_f0_hz;
   }
   std::erase_if(identities_, [&](const auto& kv) {
     return static_cast<double>(t_ns - kv.second.last_ns) > memory_ns;

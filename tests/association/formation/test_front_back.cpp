@@ -151,6 +151,28 @@ TEST(FrontBack, AStreamSeenInFrontIsNotMovedBehind) {
   EXPECT_FALSE(r.first().behind());
 }
 
+// A silent talker's stream kept as a dormant association member (paper 1: up to 3 s) is matched
+// by where it was, not by its mirror. Mr. A talks at 20° with the body at 20° (his mirror: 200°);
+// then the body turns to Ms. B at 55° (20° -> 55° at 35°/s) while she talks with the same F0.
+// Her mirror, 2ψ + 125°, meets his at ψ = 37.5°: his stream, older and so more reliable than
+// hers, took her events there and followed her to 55° (seen in the four-in-turn replay).
+TEST(FrontBack, ADormantStreamDoesNotTakeAnotherTalkerByItsMirror) {
+  TurningScene r;
+  for (int k = 0; 0.03 * k <= 1.0 + 1e-9; ++k)
+    r.formation.connect({heard(0.03 * k, 20.0, 20.0, k)});
+  Stream& a = *r.formation.streams().front();
+  a.set_association(99);  // dormant member: accepts events for deassociation.missing_ms
+  const auto a_events = a.events();
+  const auto yaw = [](double t) { return std::min(55.0, 20.0 + 35.0 * std::max(0.0, t - 1.5)); };
+  for (int k = 0; 1.2 + 0.03 * k <= 3.0 + 1e-9; ++k) {
+    const double t = 1.2 + 0.03 * k;
+    r.formation.connect({heard(t, 55.0, yaw(t), k)});
+  }
+  EXPECT_EQ(a.events(), a_events);
+  EXPECT_NEAR(a.position_at(testing::s_to_ns(3.0)).azimuth_deg, 20.0, 5.0);
+  EXPECT_EQ(r.streams(), 2U);  // hers is her own
+}
+
 // Off in config: the stream follows the front reading, the mirror moving with the turn (at the
 // end yaw 40° + heard 70° = 110°, not the talker's 150°).
 TEST(FrontBack, CanBeTurnedOff) {

@@ -1,6 +1,7 @@
-// Re-identification (AssociationRules::identity_memory_ms): a new track named by the face an
-// ended track carried takes the ended track's id; within the memory only, and never while a live
-// track carries that name.
+// Re-identification (AssociationRules::identity_memory_ms): a new track named by the face (or the
+// speaker stream) an ended track carried takes the ended track's id, and before any name a new
+// track takes it by place and voice; within the memory only, and never while a live track carries
+// that name.
 #include <gtest/gtest.h>
 
 #include "../support/driver.hpp"
@@ -64,6 +65,88 @@ TEST(Reidentify, NotWhileATrackWithTheNameIsLive) {
   const auto faces = of_kind(d.last(), v1::STREAM_FACE);
   ASSERT_EQ(faces.size(), 2U);
   EXPECT_NE(faces[0].id(), faces[1].id());
+}
+
+// The published id of the sound stream's track at the last snapshot (0: no sound stream).
+std::uint64_t track_id_of_sound(const v1::StreamSnapshot& s) {
+  const auto sounds = of_kind(s, v1::STREAM_SOUND);
+  if (sounds.empty()) return 0;
+  if (sounds[0].association_id() != 0) return sounds[0].association_id();
+  if (sounds[0].joining_id() != 0) return sounds[0].joining_id();
+  return sounds[0].id();
+}
+
+// The first snapshot at or after t_s that publishes a sound stream: its track's id.
+std::uint64_t first_sound_track_id(const Driver& d, double t_s) {
+  for (const auto& snap : d.snapshots())
+    if (static_cast<double>(snap.header().capture_time_ns()) >= t_s * 1e9)
+      if (const auto id = track_id_of_sound(snap); id != 0) return id;
+  return 0;
+}
+
+// Ms. A seen and heard at 0° (face, stereo and her voice at 200 Hz, associated) for 2 s, then
+// silent and out of sight: her track ends at ~5 s. At 8 s a voice starts, no face: hers from where
+// she was (within the ±10° sound-face gate: 8°) takes her track's id from its first published
+// tick; from 12° away, or a voice of another F0 (130 Hz: not 1:1 within 0.06), is somebody new.
+TEST(Reidentify, AVoiceBackWhereItWasGetsItsTracksIdAtOnce) {
+  for (const auto& [azimuth_deg, f0_hz, same] : std::vector<std::tuple<double, double, bool>>{
+           {8.0, 200.0, true}, {-8.0, 205.0, true}, {12.0, 200.0, false}, {0.0, 130.0, false}}) {
+    Driver d(exact());
+    d.every(0.0, 2.0, 0.15, [](double t) { return face(t, 0.0, 2.0, "ms_a"); });
+    d.every(0.0, 2.0, 0.05, [](double t) { return stereo(t, 0.0, 2.0); });
+    d.every(0.0, 2.0, 0.03, [](double t) { return testing::sound(t, 0.0, 200.0); });
+    d.process_until(1.9);
+    const std::uint64_t first = track_id_of_face(d.last());
+    ASSERT_NE(first, 0U);
+    ASSERT_EQ(track_id_of_sound(d.last()), first);  // one track: the association
+    d.every(8.0, 9.0, 0.03, [&](double t) { return testing::sound(t, azimuth_deg, f0_hz); });
+    d.process_until(9.0);
+    const std::uint64_t back = first_sound_track_id(d, 8.0);
+    ASSERT_NE(back, 0U);
+    EXPECT_EQ(back == first, same) << azimuth_deg << "° " << f0_hz << " Hz";
+  }
+}
+
+// Two ears cannot tell a voice at 30° from one at 150° (its mirror behind them) until the body
+// turns. Ms. A was heard and seen at 30°, Ms. B seen at 150°; a voice heard at 30° may be either
+// of them: it takes neither id. Without Ms. B there it is Ms. A's.
+TEST(Reidentify, NotByPlaceWhenTheMirrorHoldsSomebodyElse) {
+  for (const bool b_behind : {true, false}) {
+    Driver d(exact());
+    d.every(0.0, 2.0, 0.15, [](double t) { return face(t, 30.0, 2.0, "ms_a"); });
+    d.every(0.0, 2.0, 0.03, [](double t) { return testing::sound(t, 30.0, 200.0); });
+    if (b_behind) d.every(0.0, 2.0, 0.15, [](double t) { return face(t, 150.0, 2.0, "ms_b", 1); });
+    d.process_until(1.9);
+    const std::uint64_t a = track_id_of_sound(d.last());
+    ASSERT_NE(a, 0U);
+    d.every(8.0, 9.0, 0.03, [](double t) { return testing::sound(t, 30.0, 200.0); });
+    d.process_until(9.0);
+    const std::uint64_t back = first_sound_track_id(d, 8.0);
+    ASSERT_NE(back, 0U);
+    EXPECT_EQ(back == a, !b_behind);
+  }
+}
+
+// A speaker stream names a track no face names once it has identity_speaker_min_events events:
+// Ms. A (face, voice and speaker ID, associated) leaves; her voice comes back 40° away (not by
+// place) with speaker ID saying ms_a: after the second speaker event the track has her id. Off
+// (identity_from_speaker false) it stays a new one.
+TEST(Reidentify, ASpeakerStreamNamesAVoiceWithoutAFace) {
+  for (const bool by_speaker : {true, false}) {
+    AssociationSettings s = exact();
+    s.association.identity_from_speaker = by_speaker;
+    Driver d(s);
+    d.every(0.0, 2.0, 0.15, [](double t) { return face(t, 0.0, 2.0, "ms_a"); });
+    d.every(0.0, 2.0, 0.03, [](double t) { return testing::sound(t, 0.0, 200.0); });
+    d.every(0.0, 2.0, 0.2, [](double t) { return testing::speaker(t, "ms_a"); });
+    d.process_until(1.9);
+    const std::uint64_t a = track_id_of_sound(d.last());
+    ASSERT_NE(a, 0U);
+    d.every(8.0, 10.0, 0.03, [](double t) { return testing::sound(t, 40.0, 200.0); });
+    d.every(8.0, 10.0, 0.2, [](double t) { return testing::speaker(t, "ms_a"); });
+    d.process_until(10.0);
+    EXPECT_EQ(track_id_of_sound(d.last()) == a, by_speaker);
+  }
 }
 
 }  // namespace

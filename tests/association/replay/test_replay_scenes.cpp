@@ -83,18 +83,19 @@ TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
 }
 
 // Paper 1 §5's "alternative talking of four speakers" (our numbers: the paper gives none). Not
-// met: measured 0.775 / 0.822 / 7 ID switches. Several of the switches are re-identification
-// renaming a track once its face is confirmed, which the scorer counts as a switch; the others
-// are a talker's new sound stream at each of their turns before it joins the person's
-// association. Held at today's level by FourInTurnHoldsTheMeasuredBound.
+// met: measured 0.896 / 0.938 / 2 ID switches (on three other noise draws, --seed 11..13: 0.936 /
+// 0.955 / 4, 0.942 / 0.968 / 2, 0.893 / 0.937 / 5). What is left: the last talker's voice forms
+// a second association beside the one her face re-identified (two speaker streams for one
+// voice, the first named wrongly: ~210 false positives), and a track seen by stereo before its
+// face is named takes a new id for a few ticks (two switches). Held by the bound below.
 TEST(ReplayAim, DISABLED_Paper1FourInTurnMeetsTheAim) {
   expect_aim(scene_score("paper1-four-in-turn"));
 }
 TEST(ReplayAim, FourInTurnHoldsTheMeasuredBound) {
   const auto& r = scene_score("paper1-four-in-turn");
-  EXPECT_GE(r.mota, 0.75);       // measured 0.775, less 0.02 as for the other scenes
-  EXPECT_GE(r.idf1, 0.80);       // measured 0.822
-  EXPECT_LE(r.id_switches, 8U);  // measured 7
+  EXPECT_GE(r.mota, 0.875);      // measured 0.896, less 0.02 as for the other scenes
+  EXPECT_GE(r.idf1, 0.915);      // measured 0.938
+  EXPECT_LE(r.id_switches, 3U);  // measured 2
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Replay, ::testing::ValuesIn(kMeasured), [](const auto& p) {

@@ -182,6 +182,16 @@ struct AssociationRules {
   // identity_min_vote_ratio times the votes of the runner-up. 0: off.
   double identity_memory_ms = 60000.0;
   double identity_min_vote_ratio = 2.0;  // ours: a clear winner of the stream's re-vote
+  // Ours: a confirmed speaker stream names its track too when no face does (the same vote
+  // ratio), so a talker back after a silence out of sight keeps their id from their first words.
+  bool identity_from_speaker = true;
+  int identity_speaker_min_events = 2;  // ours: the speaker stream's events before it names
+  // Ours: before any name tells, a new track takes the id of the one ended named track (within
+  // identity_memory_ms) whose last position is within the lower-level sound gate of it and
+  // whose voice it has (F0 1:1 within the harmonic tolerance; a face track: its best face ID is
+  // that name). A talker who was silent and out of sight and speaks again from where they were
+  // keeps their id from their first words; a name that tells otherwise later renames it.
+  bool identity_by_place = true;
 };
 
 struct DeassociationRules {

@@ -27,7 +27,8 @@
 //    from its first such tick, published as joining that stream (or its association stream)
 //    instead of as a person of its own, while the 50 %-of-1 s rule accumulates.
 //  - Re-identification (ours, AssociationRules::identity_memory_ms): a new published track named
-//    by the face of an ended track takes that track's id.
+//    by the face (or the speaker stream) of an ended track takes that track's id; a new track not
+//    named yet takes it by place and voice (AssociationRules::identity_by_place).
 //
 // Published ids (ours, why: scorers and the attention node follow a person by id): a new
 // association stream takes over the id of its oldest member, which gets a fresh id; when an
@@ -132,8 +133,10 @@ class Associator {
   std::unordered_map<std::uint64_t, Joining> joining_;         // stream key -> what it joins
   std::unordered_map<std::uint64_t, Nanos> first_joining_ns_;  // stream key -> its first tick
   struct Identity {
-    std::string name;   // the face ID that named the track
-    Nanos last_ns = 0;  // the last tick the track was live
+    std::string name;                // the face (or speaker) ID that named the track
+    Nanos last_ns = 0;               // the last tick the track was live
+    double last_azimuth_deg = kNaN;  // world, at that tick
+    double voice_f0_hz = 0.0;        // its voice's F0 then (0: never heard)
   };
   std::unordered_map<std::uint64_t, Identity> identities_;  // published id -> its face name
   std::size_t window_ticks_;
