@@ -31,6 +31,7 @@ association:
     face_max_distance_m: 0.40        # same face ID within 40 cm ("human motion ... less than 4 m/sec")
     face_id_max_rank: 2              # ours: the stream's ID may be the event's runner-up (an ID error)
     speaker_established_events: 4    # ours: a speaker stream with 4 events keeps to its speaker
+    speaker_clear_vote_ratio: 2      # ours: ...unless its best name has < 2x its runner-up's votes
     face_range_tolerance_rel: 0.2    # ours: face gates widen along the line of sight by 20 % of the distance
     stereo_max_distance_m: 0.40      # paper 2: "within 40 cm"
     confirm_events:                  # ours: events before a stream stands for a person

@@ -40,6 +40,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     f.face_id_max_rank = sf->get_in_range<int>("face_id_max_rank", f.face_id_max_rank, 1, 100);
     f.speaker_established_events =
         sf->get_in_range<int>("speaker_established_events", f.speaker_established_events, 1, 1000);
+    f.speaker_clear_vote_ratio =
+        sf->get_in_range<double>("speaker_clear_vote_ratio", f.speaker_clear_vote_ratio, 0.0, 1e6);
     f.face_range_tolerance_rel =
         sf->get_in_range<double>("face_range_tolerance_rel", f.face_range_tolerance_rel, 0.0, 10.0);
     f.stereo_max_distance_m =

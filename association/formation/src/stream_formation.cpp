@@ -98,6 +98,18 @@ double StreamFormation::mismatch(const Stream& s, const Observation& o) const {
       if (rank < 0 && live &&
           s.events() < static_cast<std::uint64_t>(formation_.speaker_established_events))
         rank = max_rank;
+      // A live stream not sure of its speaker yet takes an event naming its runner-up, behind a
+      // stream whose own name the event gives at the same rank.
+      if (rank < 0 && live && formation_.speaker_clear_vote_ratio > 0.0) {
+        const auto votes = s.labels();
+        if (votes.size() > 1 &&
+            votes[0].probability < formation_.speaker_clear_vote_ratio * votes[1].probability)
+          for (int i = 0; i < static_cast<int>(o.labels.size()) && i < max_rank; ++i)
+            if (o.labels[static_cast<std::size_t>(i)].name == votes[1].name) {
+              rank = std::min(i + 1, max_rank);
+              break;
+            }
+      }
       if (rank < 0) return -1.0;
       return rank + std::min(0.999, static_cast<double>(gap) * 1e-10);
     }

@@ -602,6 +602,8 @@ void Associator::reidentify(Nanos t_ns) {
   // the best face ID (else speaker ID) of its streams: no vote ratio, a hint and not a name.
   struct Cues {
     double azimuth_deg = kNaN;
+    double distance_m = kNaN;  // with a stereo body: where it stands
+    bool body = false;
     double mirror_azimuth_deg = kNaN;
     double voice_f0_hz = 0.0;
     std::string face, speaker;
@@ -617,19 +619,32 @@ void Associator::reidentify(Nanos t_ns) {
       if (hint != nullptr && hint->empty())
         if (const auto labels = s.labels(); !labels.empty()) *hint = labels.front().name;
       if (s.modality() == Modality::kFace || s.modality() == Modality::kStereo) c.seen = true;
+      if (s.modality() == Modality::kStereo) c.body = true;
       if (s.modality() == Modality::kSound && std::isnan(c.mirror_azimuth_deg))
         c.mirror_azimuth_deg = s.other_side_position_at(t_ns).azimuth_deg;
     };
+    const auto is_part = [&tr](std::uint64_t key) {
+      if (tr.association == nullptr) return tr.stream->key() == key;
+      return std::find(tr.association->members.begin(), tr.association->members.end(), key) !=
+             tr.association->members.end();
+    };
     if (tr.association != nullptr) {
       c.azimuth_deg = tr.association->position.azimuth_deg;
+      c.distance_m = tr.association->position.distance_m;
       c.voice_f0_hz = tr.association->voice_f0_hz;
       for (const auto k : tr.association->members)
         if (const Stream* m = formation_.find(k)) take(*m);
     } else {
-      c.azimuth_deg = tr.stream->position_at(t_ns).azimuth_deg;
+      const Position p = tr.stream->position_at(t_ns);
+      c.azimuth_deg = p.azimuth_deg;
+      c.distance_m = p.distance_m;
       c.voice_f0_hz = tr.stream->f0_hz();
       take(*tr.stream);
     }
+    // And the streams joining it (a face the camera found on a stereo body, not associated yet).
+    for (const auto& [key, j] : joining_)
+      if (is_part(j.target_key))
+        if (const Stream* js = formation_.find(key)) take(*js);
     if (c.seen) c.mirror_azimuth_deg = kNaN;  // a camera sees it: in front
     return c;
   };
@@ -662,9 +677,12 @@ void Associator::reidentify(Nanos t_ns) {
             c.voice_f0_hz > 0.0 && ident.voice_f0_hz > 0.0 &&
             harmonic_mismatch(c.voice_f0_hz, ident.voice_f0_hz, 1, f.harmonic_tolerance) >= 0.0;
         const bool same_name = ident.name == (c.face.empty() ? c.speaker : c.face);
-        // Whoever stood at the mirror may be the one heard, unless their voice is known to be
-        // another: not telling who.
-        if (here && (same_voice || same_name)) {
+        // A body standing where they stood (the stereo gate, 40 cm on the floor).
+        const bool same_spot =
+            c.body && floor_distance_m(Position{c.azimuth_deg, c.distance_m, kNaN},
+                                       Position{ident.last_azimuth_deg, ident.last_distance_m,
+                                                kNaN}) <= f.stereo_max_distance_m;
+        if (here && (same_voice || same_name || same_spot)) {
           found = oid;
           ++candidates;
         } else if (mirror && (same_voice || same_name || !(ident.voice_f0_hz > 0.0))) {
@@ -724,6 +742,7 @@ void Associator::reidentify(Nanos t_ns) {
     it->second.last_ns = t_ns;
     const Cues c = cues_of(tr);
     if (!std::isnan(c.azimuth_deg)) it->second.last_azimuth_deg = c.azimuth_deg;
+    if (!std::isnan(c.distance_m)) it->second.last_distance_m = c.distance_m;
     if (c.voice_f0_hz > 0.0) it->second.voice_f0_hz = c.voice_f0_hz;
   }
   std::erase_if(identities_, [&](const auto& kv) {

@@ -170,6 +170,30 @@ TEST(SpeakerFormation, AnotherSpeakersTurnStartsANewStream) {
   EXPECT_EQ(f.stream(0).events(), 6U);
 }
 
+// Ours: a speaker stream whose first names were identification errors is not sure of its speaker
+// while the vote is close. Four events (guest4, guest4, ms_h, guest4: guest4 best, ms_h runner-up
+// with more than half its votes; established) and then ms_h, without guest4 among its best two,
+// is still its event: one voice, one stream. Sure of its name (the third event guest4 too: votes
+// 4:1), the stream leaves ms_h's turn to a new stream.
+TEST(SpeakerFormation, AStreamNotSureOfItsSpeakerTakesItsRunnerUp) {
+  for (const bool contested : {true, false}) {
+    Fixture f;
+    const auto event = [](double t, const char* best, double p, const char* second) {
+      Observation o = speaker(t, best);
+      o.labels = {{best, p}, {second, 0.3}, {"guest9", 0.05}};
+      return o;
+    };
+    f.connect(event(0.0, "guest4", 0.6, "ms_h"));
+    f.connect(event(0.2, "guest4", 0.6, "ms_h"));
+    f.connect(contested ? event(0.4, "ms_h", 0.5, "guest2") : event(0.4, "guest4", 0.6, "ms_e"));
+    f.connect(event(0.6, "guest4", 0.4, "ms_e"));
+    ASSERT_EQ(f.formation.streams().size(), 1U);
+    ASSERT_EQ(f.stream(0).label(), "guest4");
+    f.connect(event(0.8, "ms_h", 0.5, "guest2"));
+    EXPECT_EQ(f.formation.streams().size(), contested ? 1U : 2U) << contested;
+  }
+}
+
 // "A stream is terminated if there is no event to be connected for more than 500 ms."
 TEST(Keepalive, StreamLivesAt490MsWithoutEventsEndsAt510) {
   for (const auto& [gap_s, ends] :

@@ -127,6 +127,33 @@ TEST(Reidentify, NotByPlaceWhenTheMirrorHoldsSomebodyElse) {
   }
 }
 
+// A body where a known person stood: Mr. A seen (face and stereo) at 0°, 2 m, then out of sight;
+// at 8 s a stereo body comes into view where he stood (30 cm off: within the 40 cm stereo gate),
+// no face yet: his id from its first tick. 60 cm off (at 0°, 2.6 m) it is somebody new until a
+// face tells.
+TEST(Reidentify, ABodyWhereAPersonStoodGetsTheirId) {
+  for (const auto& [distance_m, same] :
+       std::vector<std::pair<double, bool>>{{2.3, true}, {2.6, false}}) {
+    Driver d(exact());
+    d.every(0.0, 2.0, 0.15, [](double t) { return face(t, 0.0, 2.0, "mr_a"); });
+    d.every(0.0, 2.0, 0.05, [](double t) { return stereo(t, 0.0, 2.0); });
+    d.process_until(1.9);
+    const std::uint64_t a = track_id_of_face(d.last());
+    ASSERT_NE(a, 0U);
+    d.every(8.0, 9.0, 0.05, [&](double t) { return stereo(t, 0.0, distance_m); });
+    d.process_until(9.0);
+    std::uint64_t back = 0;
+    for (const auto& snap : d.snapshots())
+      if (static_cast<double>(snap.header().capture_time_ns()) >= 8.0e9)
+        if (const auto bodies = of_kind(snap, v1::STREAM_STEREO); !bodies.empty()) {
+          back = bodies[0].id();
+          break;
+        }
+    ASSERT_NE(back, 0U);
+    EXPECT_EQ(back == a, same) << distance_m;
+  }
+}
+
 // A speaker stream names a track no face names once it has identity_speaker_min_events events:
 // Ms. A (face, voice and speaker ID, associated) leaves; her voice comes back 40° away (not by
 // place) with speaker ID saying ms_a: after the second speaker event the track has her id. Off

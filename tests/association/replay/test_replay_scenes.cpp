@@ -4,7 +4,7 @@
 // scorer (CLEAR MOT, IDF1) with a 10° gate.
 //
 // The aim is MOTA >= 0.9, IDF1 >= 0.9 and at most one ID switch per scene (met on all
-// three); every scene also has a test of the bound measured today (a regression guard; the figures
+// four); every scene also has a test of the bound measured today (a regression guard; the figures
 // are printed either way).
 #include <gtest/gtest.h>
 
@@ -49,12 +49,15 @@ struct Bound {
 
 // Measured on this code (see association/README.md, "Replay scores"): young streams published
 // as joining the person they are next to, sound tracks followed across the side line (±90°),
-// re-identification by face. Bounds are the measured figures less 0.02 (MOTA, IDF1) for platform
-// differences in the last digits of the noise draws and fits.
+// re-identification by face, speaker, or place and voice, a dormant stream not matched by its
+// mirror, a speaker stream not sure of its name taking its runner-up. Bounds are the measured
+// figures less 0.02 (MOTA, IDF1) for platform differences in the last digits of the noise draws and
+// fits.
 const Bound kMeasured[] = {
     {"paper2-two-speakers", 0.91, 0.94, 0},       // measured 0.932 / 0.966 / 0
     {"paper1-fig5-two-speakers", 0.97, 0.97, 0},  // measured 0.990 / 0.995 / 0
     {"paper1-crossing-talkers", 0.97, 0.97, 0},   // measured 0.995 / 0.997 / 0
+    {"paper1-four-in-turn", 0.92, 0.95, 0},       // measured 0.945 / 0.972 / 0
 };
 
 class Replay : public ::testing::TestWithParam<Bound> {};
@@ -82,21 +85,10 @@ TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
   expect_aim(scene_score("paper1-fig5-two-speakers"));
 }
 
-// Paper 1 §5's "alternative talking of four speakers" (our numbers: the paper gives none). Not
-// met: measured 0.896 / 0.938 / 2 ID switches (on three other noise draws, --seed 11..13: 0.936 /
-// 0.955 / 4, 0.942 / 0.968 / 2, 0.893 / 0.937 / 5). What is left: the last talker's voice forms
-// a second association beside the one her face re-identified (two speaker streams for one
-// voice, the first named wrongly: ~210 false positives), and a track seen by stereo before its
-// face is named takes a new id for a few ticks (two switches). Held by the bound below.
-TEST(ReplayAim, DISABLED_Paper1FourInTurnMeetsTheAim) {
-  expect_aim(scene_score("paper1-four-in-turn"));
-}
-TEST(ReplayAim, FourInTurnHoldsTheMeasuredBound) {
-  const auto& r = scene_score("paper1-four-in-turn");
-  EXPECT_GE(r.mota, 0.875);      // measured 0.896, less 0.02 as for the other scenes
-  EXPECT_GE(r.idf1, 0.915);      // measured 0.938
-  EXPECT_LE(r.id_switches, 3U);  // measured 2
-}
+// Paper 1 §5's "alternative talking of four speakers" (our numbers: the paper gives none): each
+// talker silent and out of sight for 6-9 s between their turns. On three other noise draws
+// (sig-scene render --seed 11..13): 0.937 / 0.963 / 2, 0.942 / 0.970 / 0, 0.894 / 0.939 / 3.
+TEST(ReplayAim, Paper1FourInTurnMeetsTheAim) { expect_aim(scene_score("paper1-four-in-turn")); }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Replay, ::testing::ValuesIn(kMeasured), [](const auto& p) {
   std::string n = p.param.scene;

@@ -105,6 +105,11 @@ struct FormationSettings {
   // may be an identification error, corrected by the vote); an established one only its own
   // speaker's (same rank rule as faces), so that a change of speaker starts a new stream (ours).
   int speaker_established_events = 4;
+  // Ours: a live speaker stream whose best name has less than this many times its runner-up's
+  // votes is not sure of its speaker yet: an event naming the runner-up is its own too (its
+  // first speaker-ID event was wrong). Else one voice makes two speaker streams, whose two
+  // associations share a type and never merge. 0: off.
+  double speaker_clear_vote_ratio = 2.0;
   // A face's distance comes from its size and is far less accurate than its direction (about 10 %,
   // sim/events): along the line of sight the face gates (40 cm here, 10 cm face-stereo) widen by
   // this fraction of the distance; across it they stay as the paper has them (ours).

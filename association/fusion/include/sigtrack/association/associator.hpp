@@ -136,7 +136,8 @@ class Associator {
     std::string name;                // the face (or speaker) ID that named the track
     Nanos last_ns = 0;               // the last tick the track was live
     double last_azimuth_deg = kNaN;  // world, at that tick
-    double voice_f0_hz = 0.0;        // its voice's F0 then (0: never heard)
+    double last_distance_m = kNaN;
+    double voice_f0_hz = 0.0;  // its voice's F0 then (0: never heard)
   };
   std::unordered_map<std::uint64_t, Identity> identities_;  // published id -> its face name
   std::size_t window_ticks_;
