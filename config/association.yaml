@@ -46,6 +46,9 @@ association:
     merge_duplicates: true           # ours: sound/face streams side by side > 50 % of 1 s are one
     duplicate_gate_factor: 1.5       # ours: "side by side" = within 1.5 x the formation gates
     duplicate_quick_ticks: 2         # ours: one voice (F0 1:1) side by side 2 ticks in a row: at once
+    sound_streams_by_place: true     # ours: a frame's extra groups beside its stream's event are
+                                     # absorbed; side by side is one source whatever the F0s (real
+                                     # grouping splits one voice into groups of unrelated F0s)
     reliability_age_ms: 1000         # ours: "the most reliable candidate": older streams, up to 1 s
     # Ours: two ears hear a sound at body azimuth t and at its mirror +-180 - t alike. While the
     # body turns, the two world tracks differ (the wrong one runs at twice the turn's speed past a

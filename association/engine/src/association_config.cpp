@@ -62,6 +62,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     f.merge_duplicates = sf->get<bool>("merge_duplicates", f.merge_duplicates);
     f.duplicate_quick_ticks =
         sf->get_in_range<int>("duplicate_quick_ticks", f.duplicate_quick_ticks, 0, 1000);
+    f.sound_streams_by_place =
+        sf->get<bool>("sound_streams_by_place", f.sound_streams_by_place);
     f.duplicate_gate_factor =
         sf->get_in_range<double>("duplicate_gate_factor", f.duplicate_gate_factor, 1.0, 10.0);
     f.reliability_age_ms =

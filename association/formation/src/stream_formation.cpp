@@ -165,6 +165,18 @@ void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     ++stats_.observations;
     if (obs_taken_[i]) continue;
+    // By place: another harmonic group of this frame within the gate of a stream that took one of
+    // the frame's groups is the same voice, split by the grouping.
+    if (obs[i].modality == Modality::kSound && formation_.sound_streams_by_place) {
+      bool beside = false;
+      for (std::size_t k = 0; k < stream_taken_.size() && !beside; ++k)
+        beside = stream_taken_[k] && streams_[k]->sound_azimuth_mismatch_deg(obs[i]) <=
+                                         formation_.sound_max_azimuth_diff_deg;
+      if (beside) {
+        ++stats_.absorbed;
+        continue;
+      }
+    }
     streams_.push_back(std::make_unique<Stream>(next_key(), next_id(), obs[i], formation_));
     ++stats_.streams_started;
   }

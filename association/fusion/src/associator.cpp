@@ -238,8 +238,9 @@ void Associator::merge_duplicates(Nanos t_ns, std::vector<std::uint64_t>& ended)
       const Position pb = b.position_at(t_ns);
       bool same = false;
       if (a.modality() == Modality::kSound)
-        same = harmonic_mismatch(a.f0_hz(), b.f0_hz(), f.max_harmonic_number,
-                                 f.harmonic_tolerance) >= 0.0 &&
+        same = (f.sound_streams_by_place ||
+                harmonic_mismatch(a.f0_hz(), b.f0_hz(), f.max_harmonic_number,
+                                  f.harmonic_tolerance) >= 0.0) &&
                azimuth_distance_deg(pa.azimuth_deg, pb.azimuth_deg) <=
                    f.duplicate_gate_factor * f.sound_max_azimuth_diff_deg;
       else

@@ -137,7 +137,10 @@ TEST(InterLevel, SpeakerWithTheOnlySoundStreamElseTheNearestStartTime) {
 // Contradictions: an association stream holding a sound stream takes no second one; one
 // holding no stereo stream takes a stereo stream.
 TEST(Contradiction, AssociatedStreamsOnlyWithoutCommonTypes) {
-  Driver d(exact());
+  // Two voices 4° apart: by place (sound_streams_by_place) they would be one source.
+  AssociationSettings settings = exact();
+  settings.formation.sound_streams_by_place = false;
+  Driver d(settings);
   d.every(0.0, 4.0, 0.03, [](double t) { return sound(t, 0.0, 110.0); });
   d.every(0.0, 4.0, 0.15, [](double t) { return face(t, 2.0, 2.0, "mr_a"); });
   d.every(1.5, 4.0, 0.03, [](double t) { return sound(t, 4.0, 200.0); });  // another voice
@@ -219,20 +222,60 @@ TEST(Position, FromTheMostAccurateLiveMember) {
 
 // Ours: a second sound stream of the same voice beside the first (12° off: outside the ±10°
 // gate, inside 1.5 times it) is a split of one talker's events; it ends after two ticks side by
-// side, the older stays. Another voice at the same place stays a stream of its own.
+// side (by 1.3 s), the older stays. Another voice (190 Hz: no harmonic relation) there stays a
+// stream of its own without sound_streams_by_place; with it, the two are one source by the
+// window rule (side by side for more than 50 % of 1 s): by 2.0 s, not by 1.3 s.
 TEST(Duplicates, OneVoiceSplitInTwoStreamsBecomesOne) {
-  for (const auto& [f0, merged] :
-       std::vector<std::pair<double, bool>>{{150.0, true}, {190.0, false}}) {
-    Driver d;
+  struct Case {
+    double f0_hz;
+    bool by_place;
+    std::size_t at_1_3_s;
+    bool merged_by_2_0_s;  // the younger stream ended
+  };
+  for (const auto& c : std::vector<Case>{{150.0, true, 1, true},
+                                         {190.0, true, 2, true},
+                                         {150.0, false, 1, true},
+                                         {190.0, false, 2, false}}) {
+    AssociationSettings settings;
+    settings.formation.sound_streams_by_place = c.by_place;
+    Driver d(settings);
     d.every(0.0, 3.0, 0.03, [](double t) { return sound(t, 0.0, 150.0); });
-    d.every(1.0, 3.0, 0.03, [&](double t) { return sound(t + 0.001, 12.0, f0); });
+    d.every(1.0, 3.0, 0.03, [&](double t) { return sound(t + 0.001, 12.0, c.f0_hz); });
     d.process_until(0.9);
     const auto first = of_kind(d.last(), v1::STREAM_SOUND);
     ASSERT_EQ(first.size(), 1U);
-    d.process_until(1.6);
+    d.process_until(1.3);
+    const auto both = of_kind(d.last(), v1::STREAM_SOUND);
+    ASSERT_EQ(both.size(), c.at_1_3_s) << c.f0_hz << c.by_place;
+    d.process_until(2.0);
     const auto s = of_kind(d.last(), v1::STREAM_SOUND);
-    ASSERT_EQ(s.size(), merged ? 1U : 2U) << f0;
+    ASSERT_FALSE(s.empty());
     EXPECT_EQ(s[0].id(), first[0].id());
+    if (both.size() == 2) {
+      bool younger_live = false;
+      for (const auto& x : s) younger_live = younger_live || x.id() == both[1].id();
+      EXPECT_EQ(!younger_live, c.merged_by_2_0_s) << c.f0_hz << c.by_place;
+    }
+  }
+}
+
+// Ours (sound_streams_by_place): real harmonic grouping splits one voice into groups of unrelated
+// F0 in the same frames. A group of a frame within the ±10° gate of a stream that took another
+// group of that frame is absorbed: one stream, not two. Off, or 11° away, it is a stream.
+TEST(Duplicates, AnotherGroupOfTheSameFrameBesideItsStreamIsAbsorbed) {
+  for (const auto& [azimuth_deg, by_place, streams] :
+       std::vector<std::tuple<double, bool, std::size_t>>{
+           {9.0, true, 1}, {11.0, true, 2}, {9.0, false, 2}}) {
+    AssociationSettings settings;
+    settings.formation.sound_streams_by_place = by_place;
+    Driver d(settings);
+    for (int k = 0; k <= 66; ++k) {
+      const double t = 0.03 * k;
+      d.add(sound(t, 0.0, 202.0));
+      if (k >= 17) d.add(sound(t, azimuth_deg, 133.0));  // from 0.51 s, in the same frames
+    }
+    d.process_until(1.0);
+    EXPECT_EQ(of_kind(d.last(), v1::STREAM_SOUND).size(), streams) << azimuth_deg << by_place;
   }
 }
 

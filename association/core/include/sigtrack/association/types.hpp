@@ -142,6 +142,14 @@ struct FormationSettings {
   // Two sound streams of one voice (F0 1:1) side by side this many ticks in a row are merged
   // without waiting for the window (ours; 0: off).
   int duplicate_quick_ticks = 2;
+  // Sound streams are told apart by place (ours): sig-sound's harmonic grouping splits one real
+  // voice into two or three groups of unrelated F0 in the same frames (e.g. 202 and 133 Hz, sub-
+  // combs of one voice), each a stream of its own by the papers' common-F0 rule. With this on, a
+  // group within the ±10° gate of a stream that took another group of the same frame is absorbed,
+  // not a new stream; and two sound streams side by side merge whatever their F0s (the window
+  // rule). Joining a stream still needs a common F0 (a false alarm beside a talker does not pull
+  // their stream). Two talkers within 15° for half a second cannot be told apart by direction.
+  bool sound_streams_by_place = true;
   // Front-back ambiguity of two ears (ours; the papers' hypotheses span only ±90°): a sound at
   // body azimuth θ is heard alike from its mirror ±180° − θ behind the robot. While the body
   // turns, the two world tracks of a sound stream's last front_back_window_ms differ: the wrong
