@@ -72,7 +72,7 @@ bool FocusController::same_source(const View& view, std::uint64_t a, std::uint64
 
 std::optional<FocusController::Candidate> FocusController::best_by(
     const View& view, const PriorityOrder& order, std::uint64_t exclude_id,
-    const std::set<std::uint64_t>& prefer_ids) const {
+    const std::set<std::uint64_t>& prefer_ids, bool observed_only) const {
   const auto preferred = [&](const Candidate& c) {
     if (prefer_ids.count(c.stream->id()) != 0) return true;
     return std::any_of(c.stream->member_ids().begin(), c.stream->member_ids().end(),
@@ -82,6 +82,7 @@ std::optional<FocusController::Candidate> FocusController::best_by(
     const Candidate* best = nullptr;
     for (const auto& c : view.candidates) {
       if (c.cls != cls || c.stream->id() == exclude_id) continue;
+      if (observed_only && !c.observed) continue;
       if (best == nullptr) {
         best = &c;
         continue;
@@ -208,6 +209,7 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
     if (s->kind() == v1::STREAM_ASSOCIATION) {
       bool audio = false, visual = false, al = false, vl = false;
       sides(*s, audio, visual, al, vl);
+      c.observed = (audio && al) || (visual && vl);
       c.cls = audio && !visual   ? v1::MotorCommand::FOCUS_SOUND
               : visual && !audio ? v1::MotorCommand::FOCUS_VISUAL
                                  : v1::MotorCommand::FOCUS_ASSOCIATED;
@@ -328,9 +330,11 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
   // the person ("one of the visual and auditory streams terminates", paper 1 §4.4). With every
   // side missing nothing observes anybody there any more: the focus is lost, as when a stream
   // ends (a silent talker's sound-only association would otherwise hold the head for 3 s while
-  // the next talker speaks). With nothing else to attend, it stays.
+  // the next talker speaks). With nothing else to attend, it stays; and it goes only to a stream
+  // that observes somebody (two associations with no side left would hand the focus to each
+  // other at every snapshot).
   if (!observed) {
-    if (const auto best = best_by(view, config_.priority, focus_id_, {})) {
+    if (const auto best = best_by(view, config_.priority, focus_id_, {}, true)) {
       const std::uint64_t old = focus_id_;
       take_focus(*best, now_ns);
       return finish(view, now_ns, v1::MotorCommand::RULE_FOCUS_LOST,

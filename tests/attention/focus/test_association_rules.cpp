@@ -116,6 +116,29 @@ TEST(AttentionStep2, AnAssociationWithNoSideLeftLosesTheFocusAtOnce) {
   EXPECT_TRUE(d.changed);
 }
 
+// Two associations that both lack every side (sound 1 and face 2 dormant; seen in a closed-loop
+// run: the focus alternated between them at every snapshot for 0.8 s): the focus stays where it
+// is, and goes to a stream that observes somebody as soon as there is one (sound 3).
+TEST(AttentionStep2, TheFocusLeavesAnUnobservedAssociationOnlyForAnObservedStream) {
+  FocusController c(shipped_config());
+  const auto live = std::vector<v1::Stream>{sound(1, 30), association(10, 30, {1, 7}), speaker(7),
+                                            face(2, 60),  association(20, 60, {2, 8}), face(8, 61)};
+  hold_scene(c, 0.0, 1.0, live, 30.0);
+  ASSERT_EQ(c.focus_stream_id(), 10u);
+  const auto silent =
+      std::vector<v1::Stream>{sound(1, 30, v1::STREAM_DORMANT), association(10, 30, {1, 7}),
+                              speaker(7, v1::STREAM_DORMANT),   face(2, 60, v1::STREAM_DORMANT),
+                              association(20, 60, {2, 8}),      face(8, 61, v1::STREAM_DORMANT)};
+  for (double t = 1.1; t < 1.6; t += 0.1) {
+    const auto d = c.decide(snapshot(t, silent, 30.0), at_s(t));
+    EXPECT_EQ(d.focus_stream_id, 10u) << t << " " << d.reason;
+  }
+  auto with_new = silent;
+  with_new.push_back(sound(3, -40));
+  const auto d = c.decide(snapshot(1.6, with_new, 30.0), at_s(1.6));
+  EXPECT_EQ(d.focus_stream_id, 3u) << d.reason;
+}
+
 // The same silence while the person is still seen (face 2 live): step 2 keeps the association,
 // the active speaker stream notwithstanding (its auditory side is the dormant sound stream). The
 // other stream is a face elsewhere: a new sound would take the focus by priority anyway (sound

@@ -63,12 +63,14 @@ class FocusController {
     const v1::Stream* stream = nullptr;
     FocusClass cls = v1::MotorCommand::FOCUS_CLASS_UNSPECIFIED;
     Nanos first_seen_ns = 0;
+    bool observed = true;  // an association: some side still gets events
   };
   struct View;  // one snapshot, classified (focus_controller.cpp)
 
   std::optional<Candidate> best_by(const View& view, const PriorityOrder& order,
                                    std::uint64_t exclude_id,
-                                   const std::set<std::uint64_t>& prefer_ids) const;
+                                   const std::set<std::uint64_t>& prefer_ids,
+                                   bool observed_only = false) const;
   bool same_source(const View& view, std::uint64_t a, std::uint64_t b) const;
   void take_focus(const Candidate& c, Nanos now_ns);
   // The target follows the focus's direction through the deadband.
