@@ -27,6 +27,10 @@ events:
     max_harmonics: 12           # ours
     power_at_1m_db: 60.0        # ours: the fundamental at 1 m; −20·log10(d), −3 dB per harmonic
     miss_probability: 0.1       # ours: a frame whose group is not extracted
+    # ours, as sig-sound does on real voices (about half of a talker's frames in the closed-loop
+    # runs): a second group of the frame at the voice's direction, F0 of no harmonic relation
+    split_group_probability: 0.5
+    split_power_drop_db: 6
     false_alarm_per_s: 0.5      # ours: groups from noise or reverberation
     false_alarm_f0_min_hz: 100  # ours: their F0 is uniform in this range
     false_alarm_f0_max_hz: 300

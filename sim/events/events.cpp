@@ -24,7 +24,14 @@ namespace {
 using Rng = std::mt19937_64;
 
 // Ties at one capture time: the motor first (association needs the yaw), then the sensors.
-enum NodeRank : int { kMotor = 0, kSound = 1, kFace = 2, kStereo = 3, kSpeaker = 4 };
+enum NodeRank : int {
+  kMotor = 0,
+  kSound = 1,
+  kFace = 2,
+  kStereo = 3,
+  kSpeaker = 4,
+  kSoundSplit = 5
+};
 
 struct Ranked {
   int rank = 0;
@@ -144,7 +151,10 @@ void fill_sound(v1::SoundEvent& e, const SoundNoise& n, double azimuth_deg, doub
 void simulate_sound(const Scene& scene, const std::vector<TruthFrame>& truth, const SoundNoise& n,
                     std::uint64_t seed, std::vector<Ranked>& out) {
   Rng rng = node_rng(seed, kSound);
+  Rng split_rng = node_rng(seed, kSoundSplit);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
+  // A split group's F0 ratio to the voice's: 0.6..1.8, away from 1:1 (and so from 2:1's 6 %).
+  std::uniform_real_distribution<double> split_ratio(0.6, 1.8);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::poisson_distribution<int> false_alarms(n.false_alarm_per_s * n.cycle_ms * 1e-3);
   std::uniform_real_distribution<double> fa_az(-n.candidate_max_deg, n.candidate_max_deg);
@@ -175,7 +185,16 @@ void simulate_sound(const Scene& scene, const std::vector<TruthFrame>& truth, co
       const double az =
           std::clamp(fold_front_back_deg(p.body_azimuth_deg) + az_noise, -max_az, max_az);
       const double power = n.power_at_1m_db - 20.0 * std::log10(std::max(p.distance_m, 0.1));
-      emit(az, scene.people[i].f0_hz * (1.0 + f0_noise), power);
+      const double f0 = scene.people[i].f0_hz * (1.0 + f0_noise);
+      emit(az, f0, power);
+      // Always three draws per emitted group on the split stream.
+      const bool split = u01(split_rng) < n.split_group_probability;
+      const double split_az_noise = gauss(split_rng) * n.azimuth_sigma_deg;
+      double ratio = split_ratio(split_rng);
+      if (std::abs(ratio - 1.0) < 0.1) ratio += ratio < 1.0 ? -0.1 : 0.1;
+      if (split)
+        emit(std::clamp(fold_front_back_deg(p.body_azimuth_deg) + split_az_noise, -max_az, max_az),
+             f0 * ratio, power - n.split_power_drop_db);
     }
     const int n_false = false_alarms(rng);
     for (int k = 0; k < n_false; ++k) {

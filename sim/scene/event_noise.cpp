@@ -57,6 +57,8 @@ void read_sound(const Section& s, SoundNoise& n) {
   over(s, "max_harmonics", n.max_harmonics, 1, 1000);
   over(s, "power_at_1m_db", n.power_at_1m_db, -50.0, 200.0);
   probability(s, "miss_probability", n.miss_probability);
+  probability(s, "split_group_probability", n.split_group_probability);
+  over(s, "split_power_drop_db", n.split_power_drop_db, 0.0, 200.0);
   over(s, "false_alarm_per_s", n.false_alarm_per_s, 0.0, 1000.0);
   over(s, "false_alarm_f0_min_hz", n.false_alarm_f0_min_hz, 1.0, 24'000.0);
   over(s, "false_alarm_f0_max_hz", n.false_alarm_f0_max_hz, 1.0, 24'000.0);

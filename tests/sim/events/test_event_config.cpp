@@ -224,7 +224,8 @@ TEST_F(EventConfig, DisabledNodeSendsNothing) {
 
 TEST_F(EventConfig, ZeroNoiseGivesEventsExactlyOnTheTruth) {
   const Scene s = load(scene_with(R"(events:
-  sound: {azimuth_sigma_deg: 0, f0_jitter_rel: 0, miss_probability: 0, false_alarm_per_s: 0}
+  sound: {azimuth_sigma_deg: 0, f0_jitter_rel: 0, miss_probability: 0, false_alarm_per_s: 0,
+          split_group_probability: 0}
   face: {azimuth_sigma_deg: 0, elevation_sigma_deg: 0, distance_rel_sigma: 0, miss_probability: 0}
   stereo: {azimuth_sigma_deg: 0, elevation_sigma_deg: 0, distance_rel_sigma: 0, miss_probability: 0}
 )"));

@@ -101,7 +101,8 @@ TEST_F(Events, SoundAzimuthErrorMissAndF0MatchTheConfiguration) {
   const Scene s = load(kAliceAt20);
   const auto truth = compute_truth(s);
   EventNoise noise;
-  noise.sound.false_alarm_per_s = 0.0;  // every event is Alice's
+  noise.sound.false_alarm_per_s = 0.0;      // every event is Alice's
+  noise.sound.split_group_probability = 0;  // one group per voice (split groups: test below)
   const auto sounds_events = simulate_events(s, truth, noise, 1);
   const auto sounds = of_type<v1::SoundEvent>(sounds_events);
   const double cycles = std::floor(20.0 / 0.030) + 1;  // captures at 0, 30 ms, ... ≤ 20 s
@@ -132,11 +133,42 @@ TEST_F(Events, SoundAzimuthErrorMissAndF0MatchTheConfiguration) {
   EXPECT_NEAR(st.sd, expected_sd, 0.2 * expected_sd);
 }
 
+// Split groups (sig-sound splitting a real voice): about split_group_probability of the voice's
+// groups come with a second group of the same capture, at the voice's direction (within 4 σ of
+// the truth: σ = 5°), its F0 of no harmonic relation to the voice's (ratio 0.6..1.8, not within
+// 10 % of 1:1), split_power_drop_db weaker.
+TEST_F(Events, SplitGroupsComeWithTheVoiceAtItsDirection) {
+  const Scene s = load(kAliceAt20);
+  const auto truth = compute_truth(s);
+  EventNoise noise;
+  noise.sound.false_alarm_per_s = 0.0;
+  noise.sound.miss_probability = 0.0;
+  noise.sound.split_group_probability = 0.4;
+  const auto events = simulate_events(s, truth, noise, 3);
+  const auto sounds = of_type<v1::SoundEvent>(events);
+  std::map<std::int64_t, std::vector<const v1::SoundEvent*>> by_capture;
+  for (const auto* e : sounds) by_capture[e->header().capture_time_ns()].push_back(e);
+  std::size_t split = 0;
+  for (const auto& [t, groups] : by_capture) {
+    ASSERT_LE(groups.size(), 2U);
+    if (groups.size() < 2) continue;
+    ++split;
+    const PersonTruth& alice = truth_at_ns(truth, t).people[0];
+    const double ratio = groups[1]->f0_hz() / groups[0]->f0_hz();
+    EXPECT_TRUE(ratio >= 0.55 && ratio <= 1.85 && std::abs(ratio - 1.0) >= 0.09) << ratio;
+    EXPECT_NEAR(groups[1]->candidates(0).azimuth_deg(), alice.body_azimuth_deg, 20.0);
+    EXPECT_NEAR(groups[0]->power_db() - groups[1]->power_db(), 6.0, 1e-9);
+  }
+  // Binomial over ~667 captures: σ of the share ≈ 0.019; 0.06 is three σ.
+  EXPECT_NEAR(static_cast<double>(split) / static_cast<double>(by_capture.size()), 0.4, 0.06);
+}
+
 TEST_F(Events, ConfiguredSigmaIsWhatTheEventsShow) {
   const Scene s = load(kAliceAt20);
   const auto truth = compute_truth(s);
   EventNoise noise;
   noise.sound.false_alarm_per_s = 0.0;
+  noise.sound.split_group_probability = 0;
   noise.sound.azimuth_sigma_deg = 10.0;
   noise.sound.miss_probability = 0.3;
   std::vector<double> errors;

@@ -69,10 +69,11 @@ TEST_F(SigSceneEvents, EachLayerChangesTheEvents) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(sound_events(), 0u);
   // The command line beats the scene.
-  r = run(testing::small_scene_yaml(kNoSound), {"--events.sound.miss_probability", "0"});
+  r = run(testing::small_scene_yaml(kNoSound),
+          {"--events.sound.miss_probability", "0", "--events.sound.split_group_probability", "0"});
   ASSERT_EQ(r.status, 0) << r.err;
-  // No misses and no false alarms: one event per 30 ms capture while the talker speaks, [0.1,
-  // 0.9) s: the captures at 0.12, 0.15, … 0.87 s.
+  // No misses, no false alarms, no split groups: one event per 30 ms capture while the talker
+  // speaks, [0.1, 0.9) s: the captures at 0.12, 0.15, … 0.87 s.
   EXPECT_EQ(sound_events(), 26u);
   // And a --config file's section beats the scene too.
   const auto cfg = tmp_.write("quiet.yaml", kNoSound);

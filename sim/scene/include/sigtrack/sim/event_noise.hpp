@@ -38,6 +38,13 @@ struct SoundNoise {
   // Ours: level of the fundamental at 1 m, falling 20·log10(distance) and 3 dB per harmonic.
   double power_at_1m_db = 60.0;
   double miss_probability = 0.1;  // ours: a frame where the group is not extracted
+  // Ours, as measured on sig-sound's output in the closed-loop runs (about half of a talker's
+  // frames): harmonic grouping splits a real voice into a second group of the same frame, at the
+  // voice's direction (its own error) with an F0 of no harmonic relation to it (a sub-comb:
+  // 202 and 133 Hz, 270 and 202 Hz), split_power_drop_db weaker. A separate random stream: the
+  // other draws do not move.
+  double split_group_probability = 0.5;
+  double split_power_drop_db = 6.0;
   // Ours: harmonic groups from nothing (noise, reverberation), random direction and F0.
   double false_alarm_per_s = 0.5;
   double false_alarm_f0_min_hz = 100.0;
