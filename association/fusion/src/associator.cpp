@@ -610,8 +610,23 @@ void Associator::reidentify(Nanos t_ns) {
     std::string face, speaker;
     bool seen = false;
   };
-  const auto cues_of = [&](const Track& tr) {
+  // Place and voice only: what the identities keep at every tick (cues_of adds the name hints).
+  const auto where_of = [&](const Track& tr) {
     Cues c;
+    if (tr.association != nullptr) {
+      c.azimuth_deg = tr.association->position.azimuth_deg;
+      c.distance_m = tr.association->position.distance_m;
+      c.voice_f0_hz = tr.association->voice_f0_hz;
+    } else {
+      const Position p = tr.stream->position_at(t_ns);
+      c.azimuth_deg = p.azimuth_deg;
+      c.distance_m = p.distance_m;
+      c.voice_f0_hz = tr.stream->f0_hz();
+    }
+    return c;
+  };
+  const auto cues_of = [&](const Track& tr) {
+    Cues c = where_of(tr);
     const auto take = [&c, t_ns](const Stream& s) {
       if (s.ended()) return;
       std::string* hint = s.modality() == Modality::kFace      ? &c.face
@@ -630,16 +645,9 @@ void Associator::reidentify(Nanos t_ns) {
              tr.association->members.end();
     };
     if (tr.association != nullptr) {
-      c.azimuth_deg = tr.association->position.azimuth_deg;
-      c.distance_m = tr.association->position.distance_m;
-      c.voice_f0_hz = tr.association->voice_f0_hz;
       for (const auto k : tr.association->members)
         if (const Stream* m = formation_.find(k)) take(*m);
     } else {
-      const Position p = tr.stream->position_at(t_ns);
-      c.azimuth_deg = p.azimuth_deg;
-      c.distance_m = p.distance_m;
-      c.voice_f0_hz = tr.stream->f0_hz();
       take(*tr.stream);
     }
     // And the streams joining it (a face the camera found on a stereo body, not associated yet).
@@ -649,10 +657,22 @@ void Associator::reidentify(Nanos t_ns) {
     if (c.seen) c.mirror_azimuth_deg = kNaN;  // a camera sees it: in front
     return c;
   };
+  // An identity whose track ended more than one tick ago (its ended record is in the last
+  // snapshot, and ids are unique in a snapshot) and within the memory.
+  const auto reclaimable = [&](const Identity& ident) {
+    const double gone_ns = static_cast<double>(t_ns - ident.last_ns);
+    return gone_ns > settings_.association.sync_interval_ms * 1e6 && gone_ns <= memory_ns;
+  };
+  bool renamed = false;
+  const auto take_id = [&](Track& tr, std::uint64_t old_id) {
+    live_ids.erase(tr.id());
+    tr.set_id(old_id);
+    live_ids[old_id] = 0;
+    renamed = true;
+  };
   const auto& f = settings_.formation;
   const double place_gate_deg = settings_.association.sound_face_max_azimuth_diff_deg;
   const double young_ns = settings_.association.window_ms * 1e6;
-  bool renamed = false;
   if (settings_.association.identity_by_place) {
     for (auto& tr : tracks) {
       if (!tr.name.empty() || identities_.contains(tr.id())) continue;
@@ -662,11 +682,9 @@ void Associator::reidentify(Nanos t_ns) {
       std::uint64_t found = 0;
       int candidates = 0;
       for (const auto& [oid, ident] : identities_) {
-        if (live_ids.contains(oid) || live_names.contains(ident.name)) continue;
-        const double gone_ns = static_cast<double>(t_ns - ident.last_ns);
-        if (gone_ns <= settings_.association.sync_interval_ms * 1e6 || gone_ns > memory_ns)
+        if (live_ids.contains(oid) || live_names.contains(ident.name) || !reclaimable(ident) ||
+            std::isnan(ident.last_azimuth_deg))
           continue;
-        if (std::isnan(ident.last_azimuth_deg)) continue;
         const bool here =
             azimuth_distance_deg(ident.last_azimuth_deg, c.azimuth_deg) <= place_gate_deg;
         // A voice heard only may come from its mirror behind the ears: someone there counts too.
@@ -693,11 +711,8 @@ void Associator::reidentify(Nanos t_ns) {
         }
       }
       if (candidates != 1 || found == 0) continue;  // nobody, or not telling who
-      live_ids.erase(tr.id());
-      tr.set_id(found);
-      live_ids[found] = 0;
+      take_id(tr, found);
       live_names.insert(identities_[found].name);
-      renamed = true;
     }
   }
   for (auto& tr : tracks) {
@@ -705,9 +720,7 @@ void Associator::reidentify(Nanos t_ns) {
     const std::uint64_t id = tr.id();
     if (const auto it = identities_.find(id); it != identities_.end() && it->second.name == tr.name)
       continue;
-    // The latest ended track with this name within the memory, gone for more than one tick (its
-    // ended record is in the last snapshot, and ids are unique in a snapshot); none if a live
-    // track carries the name.
+    // The latest reclaimable track with this name; none if a live track carries the name.
     std::uint64_t old_id = 0;
     Nanos old_last = 0;
     bool name_live = false;
@@ -717,18 +730,14 @@ void Associator::reidentify(Nanos t_ns) {
         name_live = true;
         continue;
       }
-      const double gone_ns = static_cast<double>(t_ns - ident.last_ns);
-      if (gone_ns <= settings_.association.sync_interval_ms * 1e6 || gone_ns > memory_ns) continue;
+      if (!reclaimable(ident)) continue;
       if (old_id == 0 || ident.last_ns > old_last) {
         old_id = oid;
         old_last = ident.last_ns;
       }
     }
     if (old_id == 0 || name_live) continue;
-    live_ids.erase(id);
-    tr.set_id(old_id);
-    live_ids[old_id] = 0;
-    renamed = true;
+    take_id(tr, old_id);
   }
   for (const auto& tr : tracks) {
     auto it = identities_.find(tr.id());
@@ -741,7 +750,7 @@ void Associator::reidentify(Nanos t_ns) {
       it->second.name = tr.name;
     }
     it->second.last_ns = t_ns;
-    const Cues c = cues_of(tr);
+    const Cues c = where_of(tr);
     if (!std::isnan(c.azimuth_deg)) it->second.last_azimuth_deg = c.azimuth_deg;
     if (!std::isnan(c.distance_m)) it->second.last_distance_m = c.distance_m;
     if (c.voice_f0_hz > 0.0) it->second.voice_f0_hz = c.voice_f0_hz;
