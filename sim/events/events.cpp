@@ -182,19 +182,19 @@ void simulate_sound(const Scene& scene, const std::vector<TruthFrame>& truth, co
       const double az_noise = gauss(rng) * n.azimuth_sigma_deg;
       const double f0_noise = gauss(rng) * n.f0_jitter_rel;
       if (missed) continue;
-      const double az =
-          std::clamp(fold_front_back_deg(p.body_azimuth_deg) + az_noise, -max_az, max_az);
+      // What the ears report: the front image of the person's direction, with an error.
+      const auto heard_deg = [&](double noise_deg) {
+        return std::clamp(fold_front_back_deg(p.body_azimuth_deg) + noise_deg, -max_az, max_az);
+      };
       const double power = n.power_at_1m_db - 20.0 * std::log10(std::max(p.distance_m, 0.1));
       const double f0 = scene.people[i].f0_hz * (1.0 + f0_noise);
-      emit(az, f0, power);
+      emit(heard_deg(az_noise), f0, power);
       // Always three draws per emitted group on the split stream.
       const bool split = u01(split_rng) < n.split_group_probability;
       const double split_az_noise = gauss(split_rng) * n.azimuth_sigma_deg;
       double ratio = split_ratio(split_rng);
       if (std::abs(ratio - 1.0) < 0.1) ratio += ratio < 1.0 ? -0.1 : 0.1;
-      if (split)
-        emit(std::clamp(fold_front_back_deg(p.body_azimuth_deg) + split_az_noise, -max_az, max_az),
-             f0 * ratio, power - n.split_power_drop_db);
+      if (split) emit(heard_deg(split_az_noise), f0 * ratio, power - n.split_power_drop_db);
     }
     const int n_false = false_alarms(rng);
     for (int k = 0; k < n_false; ++k) {
