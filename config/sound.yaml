@@ -35,7 +35,8 @@ audition:
     frame_size: 4096
     window: hann               # hann | blackman
   # The room's floor. Ours: the mean of noise-like frames (Hirsch & Ehrlicher 1995), a slow rise
-  # otherwise, capped at the 1.5 s minimum (Martin 2001) + 20 dB (audition/spectrum/noise_floor.hpp).
+  # otherwise, capped at the 1.5 s minimum (Martin 2001) + 6 dB, so that it does not creep up into
+  # two people talking without a pause (audition/spectrum/noise_floor.hpp).
   noise_floor:
     time_constant_ms: 300
     update_below_db: 7
@@ -43,7 +44,7 @@ audition:
     min_window_ms: 1500
     min_sub_windows: 5
     min_smoothing_ms: 75
-    cap_above_min_db: 20
+    cap_above_min_db: 6
     min_power: 1.0e-14
   # The papers print |F_n/F0 - floor(F_n/F0)| <= 0.06 ("determined by trial and error"); we measure
   # the distance to the NEAREST integer, since floor() rejects overtones just below a multiple.

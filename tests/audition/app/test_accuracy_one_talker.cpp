@@ -265,12 +265,14 @@ TEST(PaperMethod, MaeWithinTheIssuesBounds) {
   }
 }
 
-// Next to GCC-PHAT, today's level: at most 2.5 x its mean error (worst 2.38 x, KEMAR scenes,
-// RT60 0.2 s, SNR 10 dB) and at most 15 points fewer blocks within +-10 deg (worst 11.6, same).
+// Next to GCC-PHAT, today's level: at most 2.75 x its mean error (worst 2.48 x, KEMAR scenes,
+// RT60 0.2 s, SNR 10 dB) and at most 18 points fewer blocks within +-10 deg (worst 15.7, same;
+// 11.6 before the floor was held within 6 dB of its minimum, which gave GCC-PHAT and
+// harmonic_srp more of the voiced blocks than Eq. (1)-(3)).
 TEST_P(OneTalker, PaperMethodNoWorseThanTheBaselineByMoreThanToday) {
   const Measured& m = measure(GetParam());
-  EXPECT_LE(m.paper.mae_deg(), 2.5 * m.baseline.mae_deg()) << GetParam().name();
-  EXPECT_GE(m.paper.share_within(), m.baseline.share_within() - 0.15) << GetParam().name();
+  EXPECT_LE(m.paper.mae_deg(), 2.75 * m.baseline.mae_deg()) << GetParam().name();
+  EXPECT_GE(m.paper.share_within(), m.baseline.share_within() - 0.18) << GetParam().name();
 }
 
 // In a room (RT60 0.2 s) harmonic_srp beats Eq. (1)-(3) in both measures in every condition:

@@ -68,14 +68,17 @@ Scene scene_for(Head head, bool moving) {
 
 struct Case {
   SceneScore paper, baseline;
+  SceneScore srp;  // the default method, harmonic_srp
 };
 struct Measured {
   Case still, four_channels, two_channels;
 };
 
-void print(const char* what, const Case& c, const Localizer& p, const Localizer& g) {
-  std::printf("  %-24s %-14s %s\n  %-24s %-14s %s\n", what, p.name().c_str(),
-              c.paper.summary().c_str(), "", g.name().c_str(), c.baseline.summary().c_str());
+void print(const char* what, const Case& c, const Localizer& p, const Localizer& g,
+           const Localizer& h) {
+  std::printf("  %-24s %-14s %s\n  %-24s %-14s %s\n  %-24s %-14s %s\n", what, p.name().c_str(),
+              c.paper.summary().c_str(), "", g.name().c_str(), c.baseline.summary().c_str(), "",
+              h.name().c_str(), c.srp.summary().c_str());
 }
 
 const Measured& measure(Head head) {
@@ -101,6 +104,7 @@ const Measured& measure(Head head) {
 
   const Localizer paper{"paper", crossed_head_model(head)};
   const Localizer gcc{"gcc_phat", crossed_head_model(head)};
+  const Localizer srp{"harmonic_srp", crossed_head_model(head)};
   const std::vector<std::string> motor_args = {"--motor-log", motor_log.string()};
   auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
@@ -114,10 +118,13 @@ const Measured& measure(Head head) {
       {wav4, tag + "-4ch-gcc", with(with(gcc.args(), motor_args), four)},
       {wav2, tag + "-2ch-paper", with(paper.args(), motor_args)},
       {wav2, tag + "-2ch-gcc", with(gcc.args(), motor_args)},
+      {still_wav, tag + "-still-srp", srp.args()},
+      {wav4, tag + "-4ch-srp", with(with(srp.args(), motor_args), four)},
+      {wav2, tag + "-2ch-srp", with(srp.args(), motor_args)},
   };
   std::vector<RunResult> results;
-  for (std::size_t i = 0; i < runs.size(); i += 2) {  // two at a time: two cores
-    auto two = run_sig_sound_all({runs[i], runs[i + 1]}, work_dir(kTag));
+  for (std::size_t i = 0; i < runs.size(); i += 3) {  // three at a time (two cores)
+    auto two = run_sig_sound_all({runs[i], runs[i + 1], runs[i + 2]}, work_dir(kTag));
     for (auto& r : two) results.push_back(std::move(r));
   }
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -128,16 +135,19 @@ const Measured& measure(Head head) {
   while_turning.include = turning;
   Measured m;
   m.still = {score(still, results[0].events, while_turning),
-             score(still, results[1].events, while_turning)};
+             score(still, results[1].events, while_turning),
+             score(still, results[6].events, while_turning)};
   m.four_channels = {score(moving, results[2].events, while_turning),
-                     score(moving, results[3].events, while_turning)};
+                     score(moving, results[3].events, while_turning),
+                     score(moving, results[7].events, while_turning)};
   m.two_channels = {score(moving, results[4].events, while_turning),
-                    score(moving, results[5].events, while_turning)};
+                    score(moving, results[5].events, while_turning),
+                    score(moving, results[8].events, while_turning)};
   std::printf("motor noise, %s scenes, RT60 0.2 s, SNR 20 dB, scored while the body turns:\n",
               head_name(head));
-  print("still (no motor)", m.still, paper, gcc);
-  print("turning, 4 ch + motor log", m.four_channels, paper, gcc);
-  print("turning, 2 ch + motor log", m.two_channels, paper, gcc);
+  print("still (no motor)", m.still, paper, gcc, srp);
+  print("turning, 4 ch + motor log", m.four_channels, paper, gcc, srp);
+  print("turning, 2 ch + motor log", m.two_channels, paper, gcc, srp);
   std::fflush(stdout);
   return cache.emplace(head, std::move(m)).first->second;
 }

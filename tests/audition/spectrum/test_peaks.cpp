@@ -92,9 +92,12 @@ TEST(Peaks, AHarmonicComplexGivesOnePeakPerHarmonicWithItsInterauralPhase) {
     extra += static_cast<int>(f.peaks.size()) - matched;
   }
   EXPECT_GE(checked, 10);
-  // Noise peaks: a noise bin (Gamma(2) power, independent ears) exceeds 6.3x its floor in
-  // ~5e-5 of frames; 200 noise bins and the floor's spread make it < 0.05 per frame: bound 0.2.
-  EXPECT_LE(extra, checked / 5) << "noise peaks in " << checked << " frames";
+  // Noise peaks: a noise bin (Gamma(2) power, independent ears) exceeds 6.3x a floor at its mean
+  // in ~5e-5 of frames. But the floor is held within 6 dB of the bin's 1.5 s minimum
+  // (noise_floor.hpp), so where that minimum dipped the floor is clipped up to ~3 dB low, and
+  // such a bin exceeds it in ~1e-2 of frames: with one bin in ten clipped, 200 noise bins give
+  // ~0.3 per frame (measured 0.39; with the minimum + 20 dB, < 0.2): bound 0.6.
+  EXPECT_LE(extra, 3 * checked / 5) << "noise peaks in " << checked << " frames";
 }
 
 TEST(Peaks, OnlyThe90HzTo3kHzBandPasses) {

@@ -37,7 +37,7 @@ audition:
     min_window_ms: 1500
     min_sub_windows: 5
     min_smoothing_ms: 75
-    cap_above_min_db: 20
+    cap_above_min_db: 6
     min_power: 1.0e-14
 )";
 

@@ -14,10 +14,15 @@
 // floor needs one that depends on the noise's distribution: a bin of the mean of two ears is
 // exponential when the ears' noise is coherent and Gamma(2) when it is independent); the only
 // bias is the truncation at update_below (5x the mean: 0.3 % low for Gamma(2), 3 % = 0.14 dB low
-// for exponential power, net of the rise). The cap lets a floor that started on loud speech fall
-// to within cap_above_min_db of the noise as soon as S has (about 0.5 s after 30 dB of speech);
-// with S smoothed over about 3 frames, M stays above the mean minus 20 dB with overwhelming
-// probability, so on steady noise the cap never binds.
+// for exponential power, net of the rise). But while people talk without a pause the bins
+// between their gliding partials hold sidelobes and sweeps within update_below of the floor
+// most of the time, so the mean of "noise-like" frames creeps up towards the speech (Hirsch's
+// known overestimate in long speech): 11-12 dB over the room after 2 s of two voices. The cap
+// holds it: the minimum M over 1.5 s still sees the room in the gaps, and the floor stays within
+// cap_above_min_db (6 dB) of it. On steady noise M (S smoothed over ~3 frames, ~Gamma(4)) lies
+// 3-6 dB below the mean, so the cap clips a few bins in a hundred there: the mean floor is at
+// most ~0.4 dB low. The cap also lets a floor that started on loud speech fall to within 6 dB of
+// the noise as soon as S has (about 0.5 s after 30 dB of speech).
 // beta = 1 - exp(-hop / time_constant). The first 1/beta frames are a plain running mean (the
 // floor's warm-up), so it does not start from one frame's random power.
 //

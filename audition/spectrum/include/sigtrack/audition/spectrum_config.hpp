@@ -38,9 +38,9 @@ struct StftConfig {
 // papers). Ours: per bin, the recursive mean of the frames that look like noise (Hirsch and
 // Ehrlicher 1995: a frame updates the mean only while its power is below floor * update_below),
 // a slow rise otherwise (so a room that gets louder is learned), and a cap at the recent minimum
-// of the lightly smoothed power plus cap_above_min_db (so a floor that started on loud speech is
-// held within that of the noise once the smoothed power has fallen to it, about 0.5 s after 30 dB
-// of speech, and the mean does the rest). See noise_floor.hpp.
+// of the lightly smoothed power plus cap_above_min_db (so the floor does not creep up into
+// speech that goes on without a pause, and a floor that started on loud speech is held within
+// that of the noise once the smoothed power has fallen to it). See noise_floor.hpp.
 struct NoiseFloorConfig {
   double time_constant_ms = 300.0;  // ours: +-0.7 dB per-bin fluctuation on noise, 1 s settling
   double update_below_db = 7.0;     // ours: 5x the floor; a noise bin exceeds it < 0.7 % of frames
@@ -48,7 +48,7 @@ struct NoiseFloorConfig {
   double min_window_ms = 1500.0;    // Martin (2001)'s minimum-statistics window, 1.5 s
   int min_sub_windows = 5;          // ...searched in sub-windows as Martin does (ours: 5 x 0.3 s)
   double min_smoothing_ms = 75.0;   // ours: S averages about 2.5 frames before its minimum
-  double cap_above_min_db = 20.0;   // ours: far above the noise minimum's spread (see .hpp)
+  double cap_above_min_db = 6.0;    // ours: just above the noise minimum's spread (see .hpp)
   double min_power = 1e-14;         // ours: -140 dB re full scale, digital silence
 };
 
