@@ -46,3 +46,9 @@ attention:
   # lone false alarm (a 500 ms keep-alive stream of one event) does not turn the head (ours: two
   # face cycles of paper 2, Table 2; five sound cycles). Association streams always count.
   min_stream_span_ms: 150
+  # Step 2 holds an association while one of its sides still gets events; with none left (a
+  # talker heard, not seen, who stopped) the focus goes elsewhere once that has lasted this long
+  # (ours: longer than a pause between phrases, which leaves the sound member dormant after its
+  # 500 ms keep-alive), first to what observes somebody at the association's place. A focus
+  # stream that ends is replaced at once, also by what is at its place first.
+  unobserved_release_ms: 1000

@@ -104,6 +104,29 @@ std::optional<FocusController::Candidate> FocusController::best_by(
   return std::nullopt;
 }
 
+std::optional<FocusController::Candidate> FocusController::best_at(const View& view,
+                                                                   const PriorityOrder& order,
+                                                                   double azimuth_deg,
+                                                                   std::uint64_t exclude_id,
+                                                                   bool observed_only) const {
+  for (const FocusClass cls : order) {
+    const Candidate* best = nullptr;
+    double best_deg = 0.0;
+    for (const auto& c : view.candidates) {
+      if (c.cls != cls || c.stream->id() == exclude_id) continue;
+      if (observed_only && !c.observed) continue;
+      const double d = std::abs(geometry::angle_diff_deg(c.stream->azimuth_deg(), azimuth_deg));
+      if (d > config_.same_direction_deg) continue;
+      if (best == nullptr || d < best_deg) {
+        best = &c;
+        best_deg = d;
+      }
+    }
+    if (best != nullptr) return *best;
+  }
+  return std::nullopt;
+}
+
 void FocusController::take_focus(const Candidate& c, Nanos now_ns) {
   previous_focus_id_ = focus_id_;
   focus_id_ = c.stream->id();
@@ -112,6 +135,7 @@ void FocusController::take_focus(const Candidate& c, Nanos now_ns) {
   focus_since_ns_ = now_ns;
   focus_members_ = {c.stream->member_ids().begin(), c.stream->member_ids().end()};
   degraded_since_ns_.reset();
+  unobserved_since_ns_.reset();
   challenger_id_ = 0;
   challenger_rule_ = v1::MotorCommand::RULE_UNSPECIFIED;
   challenger_members_.clear();
@@ -283,7 +307,17 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
     const bool hold = degraded_since_ns_.has_value();
     const double held_s = hold ? ms_between(*degraded_since_ns_, now_ns) / 1000.0 : 0.0;
     const auto& order = hold ? config_.release_priority : config_.priority;
-    const auto best = best_by(view, order, old, same);
+    // Where the focus was, first (ours): a talker's stream that ended in a pause, or merged into
+    // its duplicate, has its successor there; the priorities then decide among the others (the
+    // papers' rule for a lost focus), so the head does not swing to any stream of a higher
+    // class elsewhere each time one of its own person's streams ends.
+    std::optional<Candidate> best;
+    bool same_place = false;
+    if (!hold) {
+      best = best_at(view, order, focus_azimuth_deg_, old, false);
+      same_place = best.has_value();
+    }
+    if (!best) best = best_by(view, order, old, same);
     const Rule rule =
         hold ? v1::MotorCommand::RULE_HOLD_EXPIRED : v1::MotorCommand::RULE_FOCUS_LOST;
     const std::string why =
@@ -293,15 +327,19 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
     if (best) {
       take_focus(*best, now_ns);
       return finish(view, now_ns, rule,
-                    fmt::format("{}: stream {} ({}, {:.1f} deg) by {} {}", why, focus_id_,
+                    fmt::format("{}: stream {} ({}, {:.1f} deg) {} {}", why, focus_id_,
                                 to_string(focus_class_), focus_azimuth_deg_,
-                                hold ? "release priority" : "priority", order_text(order)),
+                                same_place ? "at its place, by"
+                                : hold     ? "by release priority"
+                                           : "by priority",
+                                order_text(order)),
                     true);
     }
     previous_focus_id_ = focus_id_;
     focus_id_ = 0;
     focus_members_.clear();
     degraded_since_ns_.reset();
+    unobserved_since_ns_.reset();
     challenger_id_ = 0;
     challenger_members_.clear();
     return finish(view, now_ns, rule, why + ": nothing else to attend", true);
@@ -333,14 +371,28 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
   // the next talker speaks). With nothing else to attend, it stays; and it goes only to a stream
   // that observes somebody (two associations with no side left would hand the focus to each
   // other at every snapshot).
-  if (!observed) {
-    if (const auto best = best_by(view, config_.priority, focus_id_, {}, true)) {
+  // A talker's pause between phrases also leaves no side live for a moment (its sound member is
+  // dormant after 500 ms without events), so the hand-over waits unobserved_release_ms (ours),
+  // and goes to what observes somebody at the association's place first (its person's face or
+  // body stream not yet a member), then by priority.
+  if (observed) {
+    unobserved_since_ns_.reset();
+  } else if (!unobserved_since_ns_) {
+    unobserved_since_ns_ = now_ns;
+  }
+  if (!observed && ms_between(*unobserved_since_ns_, now_ns) >= config_.unobserved_release_ms) {
+    auto best = best_at(view, config_.priority, focus_azimuth_deg_, focus_id_, true);
+    const bool same_place = best.has_value();
+    if (!best) best = best_by(view, config_.priority, focus_id_, {}, true);
+    if (best) {
       const std::uint64_t old = focus_id_;
+      const double quiet_s = ms_between(*unobserved_since_ns_, now_ns) / 1000.0;
       take_focus(*best, now_ns);
       return finish(view, now_ns, v1::MotorCommand::RULE_FOCUS_LOST,
-                    fmt::format("association {} has no side that still gets events: stream {} "
-                                "({}, {:.1f} deg) by priority {}",
-                                old, focus_id_, to_string(focus_class_), focus_azimuth_deg_,
+                    fmt::format("association {} has had no side that gets events for {:.1f} s: "
+                                "stream {} ({}, {:.1f} deg) {} {}",
+                                old, quiet_s, focus_id_, to_string(focus_class_),
+                                focus_azimuth_deg_, same_place ? "at its place, by" : "by priority",
                                 order_text(config_.priority)),
                     true);
     }

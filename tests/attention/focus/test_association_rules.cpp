@@ -7,6 +7,8 @@
 //      auditory streams, (c) otherwise to one of visual streams."
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../support/snapshots.hpp"
 
 namespace sigtrack::attention {
@@ -99,21 +101,52 @@ TEST(AttentionStep2, AssociationWithADormantMemberKeepsTheFocus) {
 // named by voice (association 10: sound 1 and the speaker stream 7); the talker falls silent
 // (sound 1 dormant) and another starts elsewhere (sound 3, out of view). The speaker stream stays
 // active: it takes every talker's events, so it says nothing about talker 1. Nothing observes
-// talker 1 any more, so the focus goes to the new talker at once, not after step 3's 3 s.
-TEST(AttentionStep2, AnAssociationWithNoSideLeftLosesTheFocusAtOnce) {
-  FocusController c(shipped_config());
+// talker 1 any more, so the focus goes to the new talker once the silence has lasted
+// unobserved_release_ms (1 s: longer than a pause between phrases), not after step 3's 3 s. At
+// the edge: quiet for 0.9 s it is kept, for 1.0 s it has moved.
+TEST(AttentionStep2, AnAssociationWithNoSideLeftLosesTheFocusAfterAPause) {
+  const auto cfg = shipped_config();
+  ASSERT_DOUBLE_EQ(cfg.unobserved_release_ms, 1000.0);
+  FocusController c(cfg);
   hold_scene(c, 0.0, 0.0, {sound(1, 30), speaker(7), association(10, 30, {1, 7})}, 30.0);
   ASSERT_EQ(c.focus_stream_id(), 10u);
   hold_scene(c, 0.1, 1.0, {sound(1, 30), speaker(7), association(10, 30, {1, 7})}, 30.0);
   ASSERT_EQ(c.focus_stream_id(), 10u);
-  const auto d = c.decide(snapshot(1.1,
-                                   {sound(1, 30, v1::STREAM_DORMANT), speaker(7),
-                                    association(10, 30, {1, 7}), sound(3, -60)},
-                                   30.0),
-                          at_s(1.1));
+  const auto quiet = std::vector<v1::Stream>{sound(1, 30, v1::STREAM_DORMANT), speaker(7),
+                                             association(10, 30, {1, 7}), sound(3, -60)};
+  auto d = hold_scene(c, 1.1, 2.0, quiet, 30.0);  // quiet since 1.1 s: 0.9 s
+  EXPECT_EQ(d.focus_stream_id, 10u) << d.reason;
+  d = c.decide(snapshot(2.1, quiet, 30.0), at_s(2.1));
   EXPECT_EQ(d.focus_stream_id, 3u) << d.reason;
   EXPECT_EQ(d.rule, MC::RULE_FOCUS_LOST) << d.reason;
   EXPECT_TRUE(d.changed);
+}
+
+// The talker of a sound-only association pauses while a face is seen at its place (its own face
+// stream, not yet a member: association takes more than half of 1 s) and another person is seen
+// elsewhere, nearer the body's yaw: after the pause the focus goes to the face at the
+// association's place, not to the other person (seen in a closed-loop run of paper 2's scene:
+// the head swung between the two at every pause).
+TEST(AttentionStep2, AfterAPauseTheFocusStaysAtItsPlace) {
+  FocusController c(shipped_config());
+  const auto talking = std::vector<v1::Stream>{sound(1, -46),
+                                               speaker(7),
+                                               association(10, -46, {1, 7}),
+                                               face(4, -44),
+                                               association(20, 24, {2, 3}),
+                                               face(2, 24),
+                                               face(3, 25)};
+  hold_scene(c, 0.0, 1.0, talking, -46.0);
+  ASSERT_EQ(c.focus_stream_id(), 10u);
+  auto quiet = talking;
+  quiet[0] = sound(1, -46, v1::STREAM_DORMANT);
+  std::vector<FocusDecision> all;
+  hold_scene(c, 1.1, 2.2, quiet, 0.0, &all);
+  const auto change = std::find_if(all.begin(), all.end(), [](const auto& x) { return x.changed; });
+  ASSERT_NE(change, all.end());
+  EXPECT_EQ(change->focus_stream_id, 4u) << change->reason;
+  EXPECT_NE(change->reason.find("at its place"), std::string::npos) << change->reason;
+  EXPECT_EQ(all.back().focus_stream_id, 4u) << all.back().reason;
 }
 
 // Two associations that both lack every side (sound 1 and face 2 dormant; seen in a closed-loop
@@ -129,13 +162,13 @@ TEST(AttentionStep2, TheFocusLeavesAnUnobservedAssociationOnlyForAnObservedStrea
       std::vector<v1::Stream>{sound(1, 30, v1::STREAM_DORMANT), association(10, 30, {1, 7}),
                               speaker(7, v1::STREAM_DORMANT),   face(2, 60, v1::STREAM_DORMANT),
                               association(20, 60, {2, 8}),      face(8, 61, v1::STREAM_DORMANT)};
-  for (double t = 1.1; t < 1.6; t += 0.1) {
+  for (double t = 1.1; t < 2.6; t += 0.1) {  // past unobserved_release_ms
     const auto d = c.decide(snapshot(t, silent, 30.0), at_s(t));
     EXPECT_EQ(d.focus_stream_id, 10u) << t << " " << d.reason;
   }
   auto with_new = silent;
   with_new.push_back(sound(3, -40));
-  const auto d = c.decide(snapshot(1.6, with_new, 30.0), at_s(1.6));
+  const auto d = c.decide(snapshot(2.6, with_new, 30.0), at_s(2.6));
   EXPECT_EQ(d.focus_stream_id, 3u) << d.reason;
 }
 

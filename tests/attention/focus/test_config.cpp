@@ -23,6 +23,7 @@ const char* kGood = R"(attention:
   min_dwell_ms: 1000
   target_deadband_deg: 2.0
   min_stream_span_ms: 150
+  unobserved_release_ms: 1000
 )";
 
 AttentionConfig load(const std::string& text) {

@@ -162,6 +162,21 @@ TEST(AttentionPriority, LostFocusGoesToTheBestStreamAtOnce) {
   EXPECT_FALSE(d.changed);
 }
 
+// A lost focus goes first to what is at its place (within same_direction_deg), whatever its
+// class: the talker's stream that ended in a pause has its face there (face 6, 4 deg off), and
+// an unseen sound elsewhere (sound 5) does not swing the head away although sound ranks first.
+// Without anything there, the priorities decide (LostFocusGoesToTheBestStreamAtOnce).
+TEST(AttentionPriority, ALostFocusGoesToWhatIsAtItsPlaceFirst) {
+  FocusController c(shipped_config());
+  hold_scene(c, 0.0, 2.0, {sound(1, 40), sound(5, -60), face(6, 44)}, 40.0);
+  ASSERT_EQ(c.focus_stream_id(), 1u);
+  const auto d = c.decide(
+      snapshot(2.1, {sound(1, 40, v1::STREAM_ENDED), sound(5, -60), face(6, 44)}, 40.0), at_s(2.1));
+  EXPECT_EQ(d.rule, MC::RULE_FOCUS_LOST);
+  EXPECT_EQ(d.focus_stream_id, 6u) << d.reason;
+  EXPECT_DOUBLE_EQ(d.target_yaw_deg, 44.0);
+}
+
 // A stream joining another (sig-association's joining_id: it waits the papers' 50 % of 1 s to
 // become a member) is that stream's person: the sound 6 joining association 10 is not an unseen
 // talker to turn to, though sound outranks associated. Once it names no live stream it counts.

@@ -38,6 +38,7 @@ struct AttentionConfig {
   double min_dwell_ms = 1000.0;
   double target_deadband_deg = 2.0;
   double min_stream_span_ms = 150.0;
+  double unobserved_release_ms = 1000.0;
 };
 
 // Where the body is, from the motor's state (world frame).

@@ -71,6 +71,10 @@ class FocusController {
                                    std::uint64_t exclude_id,
                                    const std::set<std::uint64_t>& prefer_ids,
                                    bool observed_only = false) const;
+  // The candidate within same_direction_deg of `azimuth_deg` (world), by `order` and then the
+  // nearest: where a focus that ended or went quiet was, most likely the same person.
+  std::optional<Candidate> best_at(const View& view, const PriorityOrder& order, double azimuth_deg,
+                                   std::uint64_t exclude_id, bool observed_only) const;
   bool same_source(const View& view, std::uint64_t a, std::uint64_t b) const;
   void take_focus(const Candidate& c, Nanos now_ns);
   // The target follows the focus's direction through the deadband.
@@ -84,8 +88,9 @@ class FocusController {
   double focus_azimuth_deg_ = 0.0;
   Nanos focus_since_ns_ = 0;
   std::uint64_t previous_focus_id_ = 0;
-  std::set<std::uint64_t> focus_members_;   // of the focus, when it is an association
-  std::optional<Nanos> degraded_since_ns_;  // the focused association lacks a side since
+  std::set<std::uint64_t> focus_members_;     // of the focus, when it is an association
+  std::optional<Nanos> degraded_since_ns_;    // the focused association lacks a side since
+  std::optional<Nanos> unobserved_since_ns_;  // ... and has no side that gets events since
   // The command.
   std::optional<double> target_yaw_deg_;
   Nanos last_motion_ns_ = 0;  // the body last moved, or the target last changed
