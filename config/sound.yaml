@@ -96,6 +96,11 @@ audition:
     nlms_step: 0.02            # ours: ~70 ms time constant; misadjustment ~1 %
     two_channel_margin_db: 6   # ours, 2 channels: a peak must beat the motor's spectrum by this
     two_channel_time_constant_ms: 300
+    # ours, 2 channels: the motor's spectrum is kept per band of the body's speed this wide
+    # (deg/s; 0 = one for every speed): its whine and level follow the speed, and a body that
+    # speeds up and slows down within a second would never let one spectrum learn it
+    # (audition/pipeline/motor_noise_templates.hpp)
+    two_channel_speed_band_deg_s: 20
   # Direction candidates: "every 5 degree discrete value in the range of +-90 degree";
   # 0 = straight ahead, positive = to the robot's left (DESIGN.md, "Coordinates").
   azimuth:

@@ -11,6 +11,7 @@
 
 #include "sigtrack/audition/f0_tracks.hpp"
 #include "sigtrack/audition/localizer.hpp"
+#include "sigtrack/audition/motor_noise_templates.hpp"
 #include "sigtrack/audition/peaks.hpp"
 #include "sigtrack/audition/separation.hpp"
 #include "sigtrack/audition/stft.hpp"
@@ -34,12 +35,24 @@ AuditionConfig load_audition_config(const config::Section& audition, double cycl
         "two_channel_margin_db", c.motor_noise.two_channel_margin_db, 0.0, 60.0);
     c.motor_noise.two_channel_time_constant_ms = m->get_in_range<double>(
         "two_channel_time_constant_ms", c.motor_noise.two_channel_time_constant_ms, 1.0, 1e5);
+    c.motor_noise.two_channel_speed_band_deg_s = m->get_in_range<double>(
+        "two_channel_speed_band_deg_s", c.motor_noise.two_channel_speed_band_deg_s, 0.0, 1e4);
     auto& nl = c.motor_noise.canceller;
     nl.taps = m->get_in_range<std::size_t>("nlms_taps", nl.taps, 1, 4096);
     nl.step = m->get_in_range<double>("nlms_step", nl.step, 1e-6, 1.999);
   }
   return c;
 }
+
+namespace {
+
+struct MotorSample {
+  clock::Nanos time_ns = 0;  // capture time of the motor state
+  bool running = false;      // the motor makes noise
+  double speed_deg_s = 0.0;  // |body yaw rate|
+};
+
+}  // namespace
 
 struct AuditionPipeline::Impl {
   AuditionConfig config;
@@ -53,13 +66,12 @@ struct AuditionPipeline::Impl {
   std::optional<HarmonicSeparator> separator;
   AuditionStats stats;
 
-  // Motor states: (capture time, whether the motor runs), ascending; a few seconds kept.
-  std::deque<std::pair<clock::Nanos, bool>> motor;
+  // Motor states: capture time, whether the motor runs, |velocity|; ascending; a few seconds kept.
+  std::deque<MotorSample> motor;
 
   // Two-channel motor-noise suppression: the mean power per bin while the motor runs.
-  std::vector<double> motor_psd;
-  bool motor_psd_valid = false;
-  double motor_psd_beta = 0.0;
+  std::optional<MotorNoiseTemplates> motor_templates;  // 2 channels
+  std::vector<double> ears_power;                      // of the frame, for the templates
 
   // GCC-PHAT baseline: the full-band cross-spectra of the recent frames, summed.
   int gcc_first_bin = 0, gcc_last_bin = -1;
@@ -113,8 +125,13 @@ struct AuditionPipeline::Impl {
           f.sample_rate_hz, config.spectrum.stft.sample_rate_hz, f.sample_rate_hz));
     if (f.channels == 4) canceller.emplace(config.motor_noise.canceller);
     const double hop_s = stft.frame_period_s();
-    motor_psd_beta =
-        1.0 - std::exp(-hop_s / (config.motor_noise.two_channel_time_constant_ms / 1e3));
+    if (f.channels == 2) {
+      MotorNoiseTemplatesConfig t;
+      t.margin_db = config.motor_noise.two_channel_margin_db;
+      t.time_constant_ms = config.motor_noise.two_channel_time_constant_ms;
+      t.band_deg_s = config.motor_noise.two_channel_speed_band_deg_s;
+      motor_templates.emplace(t, hop_s);
+    }
     const double bin_hz = stft.bin_hz();
     gcc_first_bin =
         std::max(1, static_cast<int>(std::ceil(config.localization.gcc_phat_min_hz / bin_hz)));
@@ -141,44 +158,55 @@ struct AuditionPipeline::Impl {
     // The newest motor state at or before t, if recent enough, says whether the body turns.
     const auto timeout = static_cast<clock::Nanos>(config.motor_noise.state_timeout_ms * 1e6);
     const auto it = std::upper_bound(motor.begin(), motor.end(), t,
-                                     [](clock::Nanos v, const auto& s) { return v < s.first; });
+                                     [](clock::Nanos v, const auto& s) { return v < s.time_ns; });
     if (it == motor.begin()) {
       // No state before t: a state shortly after still tells (the network delivers late).
-      if (it != motor.end() && it->first - t <= timeout) return it->second;
+      if (it != motor.end() && it->time_ns - t <= timeout) return it->running;
       return false;
     }
     const auto& s = *std::prev(it);
-    if (t - s.first > timeout) return false;
-    bool moving = s.second;
+    if (t - s.time_ns > timeout) return false;
+    bool moving = s.running;
     // A body that starts or stops between two states: count the frame as moving if either is.
-    if (it != motor.end() && it->first - t <= timeout) moving = moving || it->second;
+    if (it != motor.end() && it->time_ns - t <= timeout) moving = moving || it->running;
     return moving;
   }
 
-  // Two channels: while the body turns, learn the motor's spectrum and drop the peaks it
-  // explains (issue 4, step 6: "suppress the bins/frames it dominates").
-  void suppress_motor_peaks(const StftFrame& frame) {
-    const int bins = frame.bins;
-    if (motor_psd.size() != static_cast<std::size_t>(bins)) motor_psd.assign(bins, 0.0);
+  // The body's |yaw rate| at t: interpolated between the states around it (the nearest one
+  // outside them), 0 without any.
+  double speed_at(clock::Nanos t) const {
+    if (motor.empty()) return 0.0;
+    const auto it = std::upper_bound(motor.begin(), motor.end(), t,
+                                     [](clock::Nanos v, const auto& s) { return v < s.time_ns; });
+    if (it == motor.begin()) return it->speed_deg_s;
+    if (it == motor.end()) return motor.back().speed_deg_s;
+    const auto& a = *std::prev(it);
+    const double w =
+        static_cast<double>(t - a.time_ns) / static_cast<double>(it->time_ns - a.time_ns);
+    return a.speed_deg_s + w * (it->speed_deg_s - a.speed_deg_s);
+  }
+
+  // Two channels: while the body turns, learn the motor's spectrum at its speed and drop the
+  // peaks it explains (issue 4, step 6: "suppress the bins/frames it dominates").
+  void suppress_motor_peaks(const StftFrame& frame, double speed_deg_s) {
+    const auto bins = static_cast<std::size_t>(frame.bins);
     const auto l = frame.channel(0);
     const auto r = frame.channel(1);
-    const double update_below = std::pow(10.0, config.motor_noise.two_channel_margin_db / 10.0);
-    for (int k = 0; k < bins; ++k) {
-      const double p = 0.5 * (std::norm(l[static_cast<std::size_t>(k)]) +
-                              std::norm(r[static_cast<std::size_t>(k)]));
-      auto& m = motor_psd[static_cast<std::size_t>(k)];
-      if (!motor_psd_valid)
-        m = p;
-      else if (p < m * update_below)  // speech peaks over the motor do not raise its estimate
-        m += motor_psd_beta * (p - m);
-      else
-        m *= 1.0 + motor_psd_beta;  // a louder motor is still learned, slowly
-    }
-    motor_psd_valid = true;
-    const double margin = update_below;
+    ears_power.resize(bins);
+    for (std::size_t k = 0; k < bins; ++k)
+      ears_power[k] = 0.5 * (std::norm(l[k]) + std::norm(r[k]));
+    motor_templates->learn(ears_power, speed_deg_s);
     std::erase_if(peak_frame.peaks, [&](const SpectralPeak& pk) {
-      return pk.power < margin * motor_psd[static_cast<std::size_t>(pk.bin)];
+      return motor_templates->explains(pk.bin, pk.power, speed_deg_s);
     });
+    // What stays is judged against the motor's noise, not the room's far lower floor.
+    for (SpectralPeak& pk : peak_frame.peaks) {
+      const double motor_floor = motor_templates->power(pk.bin, speed_deg_s);
+      if (motor_floor > pk.floor_power) {
+        pk.floor_power = motor_floor;
+        pk.snr_db = 10.0 * std::log10(pk.power / motor_floor);
+      }
+    }
   }
 
   std::vector<InterauralBin> gcc_bins(const StftFrame& frame) {
@@ -207,7 +235,11 @@ struct AuditionPipeline::Impl {
 
   // The track's comb evidence after this frame: the bins nearest n F0 (n = 1, 2, ... within the
   // steered band), summed harmonic by harmonic over the track's frames in the evidence window.
-  std::vector<InterauralBin> comb_bins(const StftFrame& frame, const F0TrackUpdate& u) {
+  // `motor_speed_deg_s`: while the motor runs (2 channels), the body's speed: a comb bin its
+  // template explains is left out, as its peaks are (the motor's phase would steer the response
+  // to the motor's own apparent direction).
+  std::vector<InterauralBin> comb_bins(const StftFrame& frame, const F0TrackUpdate& u,
+                                       std::optional<double> motor_speed_deg_s) {
     const auto& c = config.localization.harmonic_srp;
     const double f0 = u.group.f0_hz;
     const double bin_hz = stft.bin_hz();
@@ -228,7 +260,10 @@ struct AuditionPipeline::Impl {
         }
         InterauralBin b;
         b.frequency_hz = f;
-        if (best >= 0 && f >= c.min_hz) {
+        const bool motor_bin =
+            best >= 0 && motor_speed_deg_s &&
+            motor_templates->explains(best, 0.5 * best_power, *motor_speed_deg_s);
+        if (best >= 0 && f >= c.min_hz && !motor_bin) {
           const std::complex<double> xl = l[static_cast<std::size_t>(best)];
           const std::complex<double> xr = r[static_cast<std::size_t>(best)];
           // Precedence: a frame whose harmonic rose over the lookback holds the direct sound.
@@ -324,9 +359,13 @@ struct AuditionPipeline::Impl {
     ++stats.frames;
     peaks.process(frame, peak_frame);
     const bool moving = moving_at(frame.centre_time_ns);
+    std::optional<double> motor_speed;  // 2 channels, while the motor runs
     if (moving) {
       ++stats.motor_frames;
-      if (!canceller) suppress_motor_peaks(frame);
+      if (!canceller) {
+        motor_speed = speed_at(frame.centre_time_ns);
+        suppress_motor_peaks(frame, *motor_speed);
+      }
     }
     const auto updates = tracker.process(peak_frame);
     std::vector<InterauralBin> full_band;
@@ -342,7 +381,7 @@ struct AuditionPipeline::Impl {
       ++stats.groups;
       // The comb follows every frame of a track, voiced or not yet, as its peak evidence does.
       std::vector<InterauralBin> comb_evidence;
-      if (comb) comb_evidence = comb_bins(frame, u);
+      if (comb) comb_evidence = comb_bins(frame, u, motor_speed);
       if (!u.voiced) {
         ++stats.rejected_groups;
         if (hold_back_frames > 0) held[u.track_id].push_back({u, moving});
@@ -406,25 +445,25 @@ AuditionPipeline::~AuditionPipeline() = default;
 
 namespace {
 
-void add_motor_sample(std::deque<std::pair<clock::Nanos, bool>>& m, clock::Nanos capture_time_ns,
-                      bool running) {
-  const std::pair<clock::Nanos, bool> s{capture_time_ns, running};
-  if (m.empty() || m.back().first <= capture_time_ns)
+void add_motor_sample(std::deque<MotorSample>& m, const MotorSample& s) {
+  if (m.empty() || m.back().time_ns <= s.time_ns)
     m.push_back(s);
   else
     m.insert(std::upper_bound(m.begin(), m.end(), s,
-                              [](const auto& a, const auto& b) { return a.first < b.first; }),
+                              [](const auto& a, const auto& b) { return a.time_ns < b.time_ns; }),
              s);
   // Keep what the frames still to come can ask about: a few seconds behind the newest.
   const auto keep = static_cast<clock::Nanos>(5e9);
-  while (m.size() > 2 && m.back().first - m.front().first > keep) m.pop_front();
+  while (m.size() > 2 && m.back().time_ns - m.front().time_ns > keep) m.pop_front();
 }
 
 }  // namespace
 
 void AuditionPipeline::on_motor_state(clock::Nanos capture_time_ns, double velocity_deg_s) {
-  add_motor_sample(impl_->motor, capture_time_ns,
-                   std::abs(velocity_deg_s) > impl_->config.motor_noise.moving_above_deg_s);
+  add_motor_sample(
+      impl_->motor,
+      {capture_time_ns, std::abs(velocity_deg_s) > impl_->config.motor_noise.moving_above_deg_s,
+       std::abs(velocity_deg_s)});
 }
 
 void AuditionPipeline::on_motor_state(const v1::MotorState& state) {
@@ -444,7 +483,8 @@ void AuditionPipeline::on_motor_state(const v1::MotorState& state) {
       running = std::abs(state.velocity_deg_s()) > c.moving_above_deg_s;
       break;
   }
-  add_motor_sample(impl_->motor, state.header().capture_time_ns(), running);
+  add_motor_sample(impl_->motor,
+                   {state.header().capture_time_ns(), running, std::abs(state.velocity_deg_s())});
 }
 
 bool AuditionPipeline::motor_running_at(clock::Nanos capture_time_ns) const {

@@ -33,11 +33,13 @@ struct MotorNoiseConfig {
   double state_timeout_ms = 500.0;
   // 4 channels: NLMS cancellation with the inner microphones as references.
   MotorNoiseCancellerConfig canceller;
-  // 2 channels: while the motor runs, a peak must rise this much above the floor learned
-  // during motion (the motor's own spectrum) to count.
+  // 2 channels: while the motor runs, a peak must rise this much above the spectrum learned
+  // during motion at that speed (the motor's own, motor_noise_templates.hpp) to count.
   double two_channel_margin_db = 6.0;
-  // ...and that spectrum is a running mean with this time constant (ours: a few motor cycles).
+  // ...and that spectrum is a running mean with this time constant (ours: a few motor cycles),
   double two_channel_time_constant_ms = 300.0;
+  // ...kept per band of the body's speed this wide (ours; 0: one for every speed).
+  double two_channel_speed_band_deg_s = 20.0;
 };
 
 struct AuditionConfig {
