@@ -132,10 +132,10 @@ int run_batch(node::NodeContext& ctx, const Options& o, association::Association
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto st = engine.stats();
   ctx.log().info(
-      "end of input: {} records, {} observations ({} too late, {} with the body yaw flagged), {} "
-      "streams started, {} associations made ({} merges, {} dissolved), {} snapshots to {} in "
-      "{:.2f} s ({:.0f} records/s)",
-      records, st.intake.released, st.intake.too_late, st.intake.yaw_flagged,
+      "end of input: {} records, {} observations ({} too late, {} with the body yaw flagged, {} "
+      "sound events heard while the motor ran dropped), {} streams started, {} associations made "
+      "({} merges, {} dissolved), {} snapshots to {} in {:.2f} s ({:.0f} records/s)",
+      records, st.intake.released, st.intake.too_late, st.intake.yaw_flagged, st.intake.motor_noise,
       st.formation.streams_started, st.association.associations_made, st.association.merges,
       st.association.dissolved, st.snapshots, o.snapshots_out, wall_s,
       wall_s > 0 ? static_cast<double>(records) / wall_s : 0.0);

@@ -31,6 +31,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
         "sound_max_azimuth_diff_deg", f.sound_max_azimuth_diff_deg, 0.0, 180.0);
     in.sound_refine_window_deg =
         sf->get_in_range<double>("sound_refine_window_deg", in.sound_refine_window_deg, 0.0, 180.0);
+    in.sound_drop_motor_noise =
+        sf->get<bool>("sound_drop_motor_noise", in.sound_drop_motor_noise);
     f.harmonic_tolerance =
         sf->get_in_range<double>("harmonic_tolerance", f.harmonic_tolerance, 0.0, 0.5);
     f.max_harmonic_number =

@@ -79,6 +79,10 @@ bool EventIntake::add(Observation o) {
 }
 
 bool EventIntake::add(const v1::SoundEvent& e) {
+  if (settings_.sound_drop_motor_noise && e.motor_noise()) {
+    ++stats_.motor_noise;
+    return false;
+  }
   Observation o;
   o.modality = Modality::kSound;
   o.time_ns = e.header().capture_time_ns();

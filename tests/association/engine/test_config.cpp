@@ -45,6 +45,10 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.formation.position_fit_ms, d.formation.position_fit_ms);
   EXPECT_EQ(s.intake.motor.max_extrapolation_ms, d.intake.motor.max_extrapolation_ms);
   EXPECT_EQ(s.intake.sound_refine_window_deg, d.intake.sound_refine_window_deg);
+  // One deliberate difference: the library keeps sound events heard while the motor ran, the
+  // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_drop_motor_noise).
+  EXPECT_FALSE(d.intake.sound_drop_motor_noise);
+  EXPECT_TRUE(s.intake.sound_drop_motor_noise);
 }
 
 TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {

@@ -145,5 +145,31 @@ TEST(SoundDirection, InterpolatesTheGridPeak) {
   EXPECT_TRUE(std::isnan(sound_event_azimuth_deg(none, 5.0)));
 }
 
+// A sound event sig-sound heard while the motor ran (motor_noise): dropped and counted when the
+// settings say so (config/association.yaml does, for two ears), kept by default.
+TEST(EventIntake, SoundHeardWhileTheMotorRanIsDroppedOnlyWhenAsked) {
+  v1::SoundEvent e;
+  e.mutable_header()->set_capture_time_ns(ms(300));
+  e.set_f0_hz(150.0);
+  auto* c = e.add_candidates();
+  c->set_azimuth_deg(20.0);
+  c->set_belief(0.9);
+  e.set_motor_noise(true);
+  for (const bool drop : {false, true}) {
+    IntakeSettings settings;
+    EXPECT_FALSE(settings.sound_drop_motor_noise);  // the library's default keeps them
+    settings.sound_drop_motor_noise = drop;
+    EventIntake in(settings);
+    in.add_motor_state(0, 0.0);
+    in.add_motor_state(ms(1000), 0.0);
+    EXPECT_EQ(in.add(e), !drop);
+    auto quiet = e;
+    quiet.set_motor_noise(false);
+    EXPECT_TRUE(in.add(quiet));  // heard at rest: always taken
+    EXPECT_EQ(in.stats().motor_noise, drop ? 1U : 0U);
+    EXPECT_EQ(in.stats().accepted, drop ? 1U : 2U);
+  }
+}
+
 }  // namespace
 }  // namespace sigtrack::association

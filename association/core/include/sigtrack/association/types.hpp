@@ -84,6 +84,18 @@ struct IntakeSettings {
   // Sound events give n-best directions on a 5° grid: the direction is interpolated between the
   // best candidate and its neighbours at most this far away (ours: one grid step; 0: off).
   double sound_refine_window_deg = 5.0;
+  // Sound events the sensor heard while the motor ran (SoundEvent.motor_noise) are dropped and
+  // counted (ours; "listen when still"): however sig-sound suppresses the motor's noise with two
+  // ears, much of what it hears then is the motor at its own apparent direction. Measured on
+  // closed-loop recordings of the four bundled scenes (paper 2, Fig. 5, crossing, four in turn),
+  // sig-sound re-run on the recorded turns: 40-75 % of those events lay more than 10 deg off every
+  // talker (14-28 % at rest); re-associated without them, MOTA 0.09 / 0.13 / 0.30 / 0.30 ->
+  // 0.11 / 0.42 / 0.47 / 0.35; live, one closed-loop run each, 0.04 / 0.08 / 0.05 / 0.18 ->
+  // 0.13 / -0.08 / 0.20 / 0.38. The library keeps them (false): for a sensor whose events while
+  // turning are as good as at rest, like the simulator's event level, dropping them loses the
+  // talkers during every turn (the replay scenes' MOTA 0.91 / 0.98 / 1.00 / 0.92 -> 0.80 / 0.78 /
+  // 1.00 / 0.82). config/association.yaml, for sig-sound's two ears, drops them.
+  bool sound_drop_motor_noise = false;
 };
 
 struct FormationSettings {

@@ -22,6 +22,7 @@ struct IntakeStats {
   std::uint64_t accepted = 0;      // observations queued
   std::uint64_t released = 0;      // observations handed on
   std::uint64_t too_late = 0;      // observations dropped: their time had been processed
+  std::uint64_t motor_noise = 0;   // sound events dropped: heard while the motor ran
   std::uint64_t yaw_flagged = 0;   // released without a bracketing or near motor state
   std::uint64_t motor_states = 0;  // motor states taken
   std::uint64_t motor_too_late = 0;
