@@ -122,6 +122,17 @@ class Subscriber::Connection : public std::enable_shared_from_this<Connection> {
       return;
     }
     boost::system::error_code ignored;
+    // TCP's simultaneous open: connecting to a free port of the ephemeral range on this host can
+    // be given that very port as the local one, and the socket connects to itself. It then holds
+    // the publisher's port, so the publisher cannot listen there when it restarts (seen in
+    // test_pubsub's restart case under CI load). Not a publisher: let go and retry.
+    boost::system::error_code local_ec, remote_ec;
+    const auto local = socket_.local_endpoint(local_ec);
+    const auto remote = socket_.remote_endpoint(remote_ec);
+    if (!local_ec && !remote_ec && local == remote) {
+      lost("cannot connect: the socket connected to itself (nothing listens on the port)", true);
+      return;
+    }
     socket_.set_option(tcp::no_delay(true), ignored);
     client_nonce_ = random_nonce();
     v1::Hello hello;

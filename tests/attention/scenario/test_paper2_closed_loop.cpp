@@ -1,6 +1,7 @@
 // Paper 2 §4 (Fig. 5-9), closed loop: the scene config/scenes/paper2-two-speakers.yaml rendered at
 // the simulator's event level (sim/events, the shipped config/sim-events.yaml noise), its events
-// through the association library (config/association.yaml), the snapshots through attention
+// through the association library (config/association.yaml, keeping the sound heard while the
+// body turns, as the simulator's event level hears it cleanly), the snapshots through attention
 // (config/attention.yaml), and attention's target yaw driving a first-order plant whose yaw the
 // simulator renders the next events with. The scene's t1..t10 (its header comment) give the
 // expected decisions:
@@ -67,8 +68,13 @@ Run run_closed_loop() {
       sim::load_scene(source_dir() / "config" / "scenes" / "paper2-two-speakers.yaml", so);
   const auto assoc_doc =
       config::ConfigDocument::from_file(source_dir() / "config" / "association.yaml");
-  association::AssociationEngine engine(
-      association::load_association_settings(assoc_doc.root().section("association")));
+  auto assoc_settings =
+      association::load_association_settings(assoc_doc.root().section("association"));
+  // The simulator's event level hears a talker as well while the body turns as at rest: its
+  // sound events then are kept, as the library's default and the replay tests have it (the
+  // shipped file drops them for sig-sound's two ears; types.hpp, sound_drop_motor_noise).
+  assoc_settings.intake.sound_drop_motor_noise = false;
+  association::AssociationEngine engine(assoc_settings);
   const auto att_doc =
       config::ConfigDocument::from_file(source_dir() / "config" / "attention.yaml");
   attention::FocusController controller(
