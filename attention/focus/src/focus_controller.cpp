@@ -127,6 +127,18 @@ std::optional<FocusController::Candidate> FocusController::best_at(const View& v
   return std::nullopt;
 }
 
+std::optional<FocusController::Successor> FocusController::successor(
+    const View& view, const PriorityOrder& order, std::uint64_t exclude_id,
+    const std::set<std::uint64_t>& prefer_ids, bool observed_only, bool place_first) const {
+  if (place_first) {
+    if (auto c = best_at(view, order, focus_azimuth_deg_, exclude_id, observed_only))
+      return Successor{*c, true};
+  }
+  if (auto c = best_by(view, order, exclude_id, prefer_ids, observed_only))
+    return Successor{*c, false};
+  return std::nullopt;
+}
+
 void FocusController::take_focus(const Candidate& c, Nanos now_ns) {
   previous_focus_id_ = focus_id_;
   focus_id_ = c.stream->id();
@@ -311,13 +323,7 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
     // its duplicate, has its successor there; the priorities then decide among the others (the
     // papers' rule for a lost focus), so the head does not swing to any stream of a higher
     // class elsewhere each time one of its own person's streams ends.
-    std::optional<Candidate> best;
-    bool same_place = false;
-    if (!hold) {
-      best = best_at(view, order, focus_azimuth_deg_, old, false);
-      same_place = best.has_value();
-    }
-    if (!best) best = best_by(view, order, old, same);
+    const auto best = successor(view, order, old, same, false, !hold);
     const Rule rule =
         hold ? v1::MotorCommand::RULE_HOLD_EXPIRED : v1::MotorCommand::RULE_FOCUS_LOST;
     const std::string why =
@@ -325,13 +331,13 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
                            held_s)
              : fmt::format("focus stream {} ended", old);
     if (best) {
-      take_focus(*best, now_ns);
+      take_focus(best->candidate, now_ns);
       return finish(view, now_ns, rule,
                     fmt::format("{}: stream {} ({}, {:.1f} deg) {} {}", why, focus_id_,
                                 to_string(focus_class_), focus_azimuth_deg_,
-                                same_place ? "at its place, by"
-                                : hold     ? "by release priority"
-                                           : "by priority",
+                                best->at_place ? "at its place, by"
+                                : hold         ? "by release priority"
+                                               : "by priority",
                                 order_text(order)),
                     true);
     }
@@ -381,20 +387,18 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
     unobserved_since_ns_ = now_ns;
   }
   if (!observed && ms_between(*unobserved_since_ns_, now_ns) >= config_.unobserved_release_ms) {
-    auto best = best_at(view, config_.priority, focus_azimuth_deg_, focus_id_, true);
-    const bool same_place = best.has_value();
-    if (!best) best = best_by(view, config_.priority, focus_id_, {}, true);
-    if (best) {
+    if (const auto best = successor(view, config_.priority, focus_id_, {}, true, true)) {
       const std::uint64_t old = focus_id_;
       const double quiet_s = ms_between(*unobserved_since_ns_, now_ns) / 1000.0;
-      take_focus(*best, now_ns);
-      return finish(view, now_ns, v1::MotorCommand::RULE_FOCUS_LOST,
-                    fmt::format("association {} has had no side that gets events for {:.1f} s: "
-                                "stream {} ({}, {:.1f} deg) {} {}",
-                                old, quiet_s, focus_id_, to_string(focus_class_),
-                                focus_azimuth_deg_, same_place ? "at its place, by" : "by priority",
-                                order_text(config_.priority)),
-                    true);
+      take_focus(best->candidate, now_ns);
+      return finish(
+          view, now_ns, v1::MotorCommand::RULE_FOCUS_LOST,
+          fmt::format("association {} has had no side that gets events for {:.1f} s: "
+                      "stream {} ({}, {:.1f} deg) {} {}",
+                      old, quiet_s, focus_id_, to_string(focus_class_), focus_azimuth_deg_,
+                      best->at_place ? "at its place, by" : "by priority",
+                      order_text(config_.priority)),
+          true);
     }
   }
   // Track the focus's direction now, so that "turning" below compares with the current target.

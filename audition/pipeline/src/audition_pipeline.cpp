@@ -69,7 +69,7 @@ struct AuditionPipeline::Impl {
   // Motor states: capture time, whether the motor runs, |velocity|; ascending; a few seconds kept.
   std::deque<MotorSample> motor;
 
-  // Two-channel motor-noise suppression: the mean power per bin while the motor runs.
+  // Two-channel motor-noise suppression: the motor's spectrum per speed band.
   std::optional<MotorNoiseTemplates> motor_templates;  // 2 channels
   std::vector<double> ears_power;                      // of the frame, for the templates
 
@@ -154,11 +154,16 @@ struct AuditionPipeline::Impl {
     return c;
   }
 
+  // The first motor state after t.
+  std::deque<MotorSample>::const_iterator state_after(clock::Nanos t) const {
+    return std::upper_bound(motor.begin(), motor.end(), t,
+                            [](clock::Nanos v, const MotorSample& s) { return v < s.time_ns; });
+  }
+
   bool moving_at(clock::Nanos t) const {
     // The newest motor state at or before t, if recent enough, says whether the body turns.
     const auto timeout = static_cast<clock::Nanos>(config.motor_noise.state_timeout_ms * 1e6);
-    const auto it = std::upper_bound(motor.begin(), motor.end(), t,
-                                     [](clock::Nanos v, const auto& s) { return v < s.time_ns; });
+    const auto it = state_after(t);
     if (it == motor.begin()) {
       // No state before t: a state shortly after still tells (the network delivers late).
       if (it != motor.end() && it->time_ns - t <= timeout) return it->running;
@@ -176,8 +181,7 @@ struct AuditionPipeline::Impl {
   // outside them), 0 without any.
   double speed_at(clock::Nanos t) const {
     if (motor.empty()) return 0.0;
-    const auto it = std::upper_bound(motor.begin(), motor.end(), t,
-                                     [](clock::Nanos v, const auto& s) { return v < s.time_ns; });
+    const auto it = state_after(t);
     if (it == motor.begin()) return it->speed_deg_s;
     if (it == motor.end()) return motor.back().speed_deg_s;
     const auto& a = *std::prev(it);

@@ -75,6 +75,16 @@ class FocusController {
   // nearest: where a focus that ended or went quiet was, most likely the same person.
   std::optional<Candidate> best_at(const View& view, const PriorityOrder& order, double azimuth_deg,
                                    std::uint64_t exclude_id, bool observed_only) const;
+  // Who takes over a focus that ended or went quiet: what is at its place (best_at) when
+  // `place_first`, else the best by `order` (best_by); at_place says which.
+  struct Successor {
+    Candidate candidate;
+    bool at_place = false;
+  };
+  std::optional<Successor> successor(const View& view, const PriorityOrder& order,
+                                     std::uint64_t exclude_id,
+                                     const std::set<std::uint64_t>& prefer_ids, bool observed_only,
+                                     bool place_first) const;
   bool same_source(const View& view, std::uint64_t a, std::uint64_t b) const;
   void take_focus(const Candidate& c, Nanos now_ns);
   // The target follows the focus's direction through the deadband.
