@@ -67,7 +67,7 @@ nodes:
   const auto start_ns = monotonic_ns() + static_cast<std::int64_t>(kLeadS * 1e9);
   const std::string sim = "sim:" + scene.string();
   const auto launch_file = dir.write("launch.yaml", fmt::format(R"(deployment: deployment.yaml
-supervisor: {{restart: on-failure, restart_initial_ms: 300, restart_max_ms: 2000, max_restarts: 3,
+supervisor: {{restart: on-failure, restart_initial_ms: 1500, restart_max_ms: 3000, max_restarts: 3,
              stop_timeout_ms: 3000, status_interval_ms: 2000}}
 nodes:
   association: {{}}
@@ -77,6 +77,11 @@ nodes:
   face: {{args: [--input, "{0}", --start-time-ns, "{1}", --face.detection.yunet.small_face_tiles, "false"]}}
 )",
                                                                 sim, start_ns));
+  // The restart waits 1.5 s, so that face is down for ~2.5 s (restart + model loading): the
+  // window in which association must go on with sound alone is then long enough to hold sound
+  // heard at rest. In closed loop the head often turns in it, and the shipped config drops sound
+  // heard while turning (stream_formation.sound_drop_motor_noise); a 0.7 s window was at times
+  // all turning (CI, 2026-12-13: 36 sound events, 23 of them while turning, none taken).
   ::setenv("SIGTRACK_CONFIG_DIR", (source_dir() / "config").c_str(), 1);
 
   const auto deployment = config::load_deployment_file(deployment_file);
@@ -160,9 +165,12 @@ nodes:
     processed_last = s.events_processed();
     sound_stream = sound_stream || has_stream(s, v1::STREAM_SOUND, killed_ns);
   }
-  std::size_t sound_events_while_down = 0;
-  for (const auto& h : bag.events("sound", v1::SOUND_EVENT))
-    sound_events_while_down += h.arrival > before_kill && h.arrival < rejoined ? 1 : 0;
+  std::size_t sound_events_while_down = 0, heard_while_turning = 0;
+  for (const auto& h : bag.events("sound", v1::SOUND_EVENT)) {
+    if (h.arrival <= before_kill || h.arrival >= rejoined) continue;
+    ++sound_events_while_down;
+    heard_while_turning += as<v1::SoundEvent>(h).motor_noise() ? 1 : 0;
+  }
   ASSERT_TRUE(processed_first.has_value()) << "no snapshot while face was down";
   EXPECT_GT(*processed_last, *processed_first)
       << "association took no event into its streams while face was down";
@@ -170,9 +178,10 @@ nodes:
   const double down_s = std::chrono::duration<double>(rejoined - before_kill).count();
   std::printf(
       "[ figures ] face down (kill -> first frame of the new process) %.2f s; largest snapshot "
-      "gap %.0f ms; %zu sound events while down, association processed %llu events then; a sound "
+      "gap %.0f ms; %zu sound events while down (%zu heard while turning), association processed "
+      "%llu events then; a sound "
       "stream fed after the kill: %s\n",
-      down_s, gap_ms, sound_events_while_down,
+      down_s, gap_ms, sound_events_while_down, heard_while_turning,
       static_cast<unsigned long long>(*processed_last - *processed_first),
       sound_stream ? "yes" : "no");
 
