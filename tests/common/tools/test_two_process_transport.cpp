@@ -94,7 +94,11 @@ TEST_F(TwoProcess, KilledPublisherIsReconnectedAfterRestart) {
                     "--min-connects", "2", "--name", "association", "--timeout", "60",
                     "--deployment.transport.reconnect_max_ms", "500"},
                    dir, "sub");
+  // The subscriber's own word that the session is up (authenticated): the publisher logs the
+  // subscriber at its hello, and a kill right then left the first session unfinished, so the
+  // subscriber counted one connection only (CI, 2026-12-14).
   ASSERT_TRUE(first->wait_for_log("subscriber 'association'", 20s)) << first->err();
+  ASSERT_TRUE(sub.wait_for_log("subscribed to", 20s)) << sub.err();
   first->signal(SIGKILL);
   ASSERT_EQ(first->wait(10s), 128 + SIGKILL);
   ASSERT_TRUE(sub.wait_for_log("publisher closed the connection", 10s) ||
