@@ -17,7 +17,7 @@
 
 #include "sigtrack/clock/clock.hpp"
 #include "sigtrack/sim/body_yaw_feed.hpp"
-#include "sigtrack/sim/live_sources.hpp"
+#include "sigtrack/sim/live_audio_source.hpp"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/eventlog/motor_log.hpp"
 #include "sigtrack/node/node_main.hpp"
-#include "sigtrack/sim/live_sources.hpp"
+#include "sigtrack/sim/live_audio_source.hpp"
 #include "sigtrack/sources/audio_source.hpp"
 #include "sigtrack/sources/capture_config.hpp"
 #include "sigtrack/sources/input_uri.hpp"
@@ -109,7 +109,7 @@ int run(node::NodeContext& ctx, const Options& o) {
 
   // The simulator's live source follows the body yaw from motor states (closed loop).
   auto body_yaw = std::make_shared<sim::BodyYawFeed>();
-  sim::register_live_sources(body_yaw);
+  sim::register_live_audio_source(body_yaw);
 
   std::vector<v1::MotorState> motor_log;
   if (!o.motor_log.empty()) {

@@ -27,7 +27,7 @@
 
 #include "sigtrack/eventlog/event_log.hpp"
 #include "sigtrack/node/node_main.hpp"
-#include "sigtrack/sim/live_sources.hpp"
+#include "sigtrack/sim/live_audio_source.hpp"
 #include "sigtrack/sources/audio_source.hpp"
 #include "sigtrack/sources/capture_config.hpp"
 #include "sigtrack/sources/input_uri.hpp"
@@ -333,7 +333,7 @@ int run(node::NodeContext& ctx, const Options& o) {
     so.expect_sample_rate_hz = cfg.sample_rate_hz;
   }
   auto body_yaw = std::make_shared<sim::BodyYawFeed>();
-  sim::register_live_sources(body_yaw);
+  sim::register_live_audio_source(body_yaw);
 
   clock::SteadyClock steady;
   node::NodeRuntime* rt = nullptr;

@@ -20,7 +20,7 @@
 #include "sigtrack/sim/live_sources.hpp"
 #include "sigtrack/sim/scene.hpp"
 #include "sigtrack/sources/input_uri.hpp"
-#include "sigtrack/sources/recorder.hpp"
+#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/sources/stereo_source.hpp"
 #include "sigtrack/stereo/stereo_pipeline.hpp"
 #include "sigtrack/wire/messages.hpp"

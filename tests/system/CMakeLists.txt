@@ -8,7 +8,7 @@ function(sigtrack_add_system_test name)
 endfunction()
 
 sigtrack_add_system_test(test_system_recorder SOURCES recording/test_recorder.cpp
-  DEPS sigtrack::sources PkgConfig::SNDFILE LABELS unit TIMEOUT 60)
+  DEPS sigtrack::video_sources PkgConfig::SNDFILE LABELS unit TIMEOUT 60)
 
 # A test of the whole system: every node and tool built first (its scripts run them).
 function(sigtrack_add_whole_system_test name source)

@@ -28,7 +28,7 @@
 #include "sigtrack/sim/live_sources.hpp"
 #include "sigtrack/sim/scene.hpp"
 #include "sigtrack/sources/input_uri.hpp"
-#include "sigtrack/sources/recorder.hpp"
+#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/sources/video_source.hpp"
 #include "sigtrack/vision/face_pipeline.hpp"
 #include "sigtrack/wire/messages.hpp"

@@ -4,5 +4,5 @@ sigtrack_add_module_part(vision pipeline
   SOURCES src/face_pipeline.cpp
   DEPS sigtrack::vision_detection sigtrack::vision_localization sigtrack::vision_identification
        sigtrack::vision_facedb sigtrack::proto sigtrack::clock sigtrack::config
-       sigtrack::sources
+       sigtrack::video_sources
   PRIVATE_DEPS fmt::fmt)

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "details/alsa_capture.hpp"
-#include "details/backends.hpp"
+#include "details/audio_backends.hpp"
 #include "details/registry.hpp"
 
 namespace sigtrack::sources {

@@ -11,7 +11,7 @@
 #include <system_error>
 #include <vector>
 
-#include "details/backends.hpp"
+#include "details/video_backends.hpp"
 #include "details/natural_order.hpp"
 #include "details/pacer.hpp"
 #include "sigtrack/sources/recording_time.hpp"

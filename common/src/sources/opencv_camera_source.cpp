@@ -15,7 +15,7 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
-#include "details/backends.hpp"
+#include "details/video_backends.hpp"
 
 namespace sigtrack::sources::details {
 namespace {

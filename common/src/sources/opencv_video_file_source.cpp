@@ -6,7 +6,7 @@
 #include <string>
 #include <system_error>
 
-#include "details/backends.hpp"
+#include "details/video_backends.hpp"
 #include "details/pacer.hpp"
 #include "sigtrack/sources/recording_time.hpp"
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "details/backends.hpp"
+#include "details/video_backends.hpp"
 #include "details/pacer.hpp"
 
 namespace sigtrack::sources::details {

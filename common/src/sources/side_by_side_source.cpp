@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "details/backends.hpp"
+#include "details/video_backends.hpp"
 
 namespace sigtrack::sources::details {
 namespace {

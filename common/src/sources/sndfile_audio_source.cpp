@@ -9,7 +9,7 @@
 #include <string>
 #include <system_error>
 
-#include "details/backends.hpp"
+#include "details/audio_backends.hpp"
 #include "details/pacer.hpp"
 #include "sigtrack/sources/recording_time.hpp"
 

@@ -1,6 +1,6 @@
 #include "sigtrack/sources/video_source.hpp"
 
-#include "details/backends.hpp"
+#include "details/video_backends.hpp"
 #include "details/registry.hpp"
 
 namespace sigtrack::sources {

@@ -3,9 +3,9 @@ sigtrack_add_test(test_input_uri SOURCES test_input_uri.cpp DEPS sigtrack::sourc
   TIMEOUT 30)
 sigtrack_add_test(test_audio_source SOURCES test_audio_source.cpp
   DEPS sigtrack::sources PkgConfig::SNDFILE LABELS unit TIMEOUT 60)
-sigtrack_add_test(test_video_source SOURCES test_video_source.cpp DEPS sigtrack::sources
+sigtrack_add_test(test_video_source SOURCES test_video_source.cpp DEPS sigtrack::video_sources
   LABELS unit TIMEOUT 60)
-sigtrack_add_test(test_stereo_source SOURCES test_stereo_source.cpp DEPS sigtrack::sources
+sigtrack_add_test(test_stereo_source SOURCES test_stereo_source.cpp DEPS sigtrack::video_sources
   LABELS unit TIMEOUT 60)
 # alsa: without a sound card: alsa-lib's file plugin over "null" (the real path), and a simulated
 # card behind the CapturePcm seam (overruns, suspends, stalls). Uses the backend's private header.

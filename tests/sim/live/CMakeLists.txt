@@ -5,4 +5,4 @@ sigtrack_add_test(test_sim_live_feed SOURCES test_body_yaw_feed.cpp
 sigtrack_add_test(test_sim_live_audio SOURCES test_live_audio.cpp
   DEPS sigtrack::sim_live sigtrack::geometry PkgConfig::SNDFILE LABELS unit TIMEOUT 120)
 sigtrack_add_test(test_sim_live_video SOURCES test_live_video.cpp
-  DEPS sigtrack::sim_live sigtrack::geometry LABELS unit TIMEOUT 120)
+  DEPS sigtrack::sim_live_video sigtrack::geometry LABELS unit TIMEOUT 120)

@@ -23,7 +23,7 @@
 #include "../audio/audio_test_util.hpp"
 #include "sigtrack/geometry/geometry.hpp"
 #include "sigtrack/sim/body_yaw_feed.hpp"
-#include "sigtrack/sim/live_sources.hpp"
+#include "sigtrack/sim/live_audio_source.hpp"
 #include "sigtrack/sim/motor_noise.hpp"
 #include "sigtrack/sim/scene_audio.hpp"
 #include "sigtrack/sources/audio_source.hpp"
@@ -557,10 +557,8 @@ TEST(LiveAudio, RegisteredBackendOpensSimInputs) {
   testing::TempDir tmp("live");
   const auto path =
       tmp.write("scene.yaml", scene_yaml(0.5, "sphere", 0.0, 0, {talker_at(kVoiceA, 0.0)}));
-  register_live_sources(std::make_shared<BodyYawFeed>());
+  register_live_audio_source(std::make_shared<BodyYawFeed>());
   EXPECT_TRUE(sources::has_audio_backend(sources::InputUri::Scheme::kSim));
-  EXPECT_TRUE(sources::has_video_backend(sources::InputUri::Scheme::kSim));
-  EXPECT_TRUE(sources::has_stereo_backend(sources::InputUri::Scheme::kSim));
   clock::ManualClock clock;
   const auto source =
       sources::open_audio_source(sources::parse_input_uri("sim:" + path.string()), {}, clock);
@@ -568,7 +566,7 @@ TEST(LiveAudio, RegisteredBackendOpensSimInputs) {
   EXPECT_TRUE(source->read(480).has_value());
   EXPECT_THROW(sources::open_audio_source(sources::parse_input_uri("sim:/no/such.yaml"), {}, clock),
                sources::SourceError);
-  unregister_live_sources();
+  unregister_live_audio_source();
   EXPECT_FALSE(sources::has_audio_backend(sources::InputUri::Scheme::kSim));
 }
 

@@ -212,5 +212,25 @@ TEST(LiveVideo, BadScenePathIsASourceErrorNamingTheFile) {
   }
 }
 
+TEST(LiveVideo, RegisteredBackendsOpenSimInputsOfAllThreeKinds) {
+  register_live_sources(std::make_shared<BodyYawFeed>());
+  EXPECT_TRUE(sources::has_audio_backend(sources::InputUri::Scheme::kSim));
+  EXPECT_TRUE(sources::has_video_backend(sources::InputUri::Scheme::kSim));
+  EXPECT_TRUE(sources::has_stereo_backend(sources::InputUri::Scheme::kSim));
+  clock::ManualClock clock;
+  // Through the registry: a missing scene is the live backend's SourceError naming it.
+  const fs::path missing = "/nonexistent/dir/registered-scene.yaml";
+  try {
+    sources::open_video_source(uri(missing), options(Pace::kFast), clock);
+    FAIL() << "expected a SourceError";
+  } catch (const sources::SourceError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  unregister_live_sources();
+  EXPECT_FALSE(sources::has_audio_backend(sources::InputUri::Scheme::kSim));
+  EXPECT_FALSE(sources::has_video_backend(sources::InputUri::Scheme::kSim));
+  EXPECT_FALSE(sources::has_stereo_backend(sources::InputUri::Scheme::kSim));
+}
+
 }  // namespace
 }  // namespace sigtrack::sim

@@ -11,7 +11,7 @@
 
 #include "sigtrack/clock/clock.hpp"
 #include "sigtrack/sources/audio_source.hpp"
-#include "sigtrack/sources/recorder.hpp"
+#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/sources/recording_time.hpp"
 #include "sigtrack/sources/stereo_source.hpp"
 #include "sigtrack/sources/video_source.hpp"

@@ -1,5 +1,7 @@
 #pragma once
 // Recording a live session and replaying it (issue 11): decorators around a node's source.
+// The audio ones are here (sigtrack::sources); the video and stereo ones in video_recorder.hpp
+// (sigtrack::video_sources, with OpenCV).
 //
 // Recording (`--record-dir DIR` on the sensor nodes) writes what the node actually read, so that a
 // regression replay feeds the nodes the same samples and frames with the same capture times:
@@ -30,8 +32,6 @@
 #include "sigtrack/clock/clock.hpp"
 #include "sigtrack/sources/audio_source.hpp"
 #include "sigtrack/sources/input_uri.hpp"
-#include "sigtrack/sources/stereo_source.hpp"
-#include "sigtrack/sources/video_source.hpp"
 
 namespace sigtrack::sources {
 
@@ -56,12 +56,6 @@ struct RecorderFiles {
 std::unique_ptr<AudioSource> record_audio_source(std::unique_ptr<AudioSource> inner,
                                                  const RecorderOptions& options,
                                                  RecorderFiles* files = nullptr);
-std::unique_ptr<VideoSource> record_video_source(std::unique_ptr<VideoSource> inner,
-                                                 const RecorderOptions& options,
-                                                 RecorderFiles* files = nullptr);
-std::unique_ptr<StereoSource> record_stereo_source(std::unique_ptr<StereoSource> inner,
-                                                   const RecorderOptions& options,
-                                                   RecorderFiles* files = nullptr);
 
 // True when `uri` is a recording (file:, images:, pair:, sbs:) played at Pace::kRealtime with a
 // start time given: then its first read is held until that start (see the header comment).
@@ -76,12 +70,6 @@ inline constexpr clock::Nanos kMaxStartHoldNs = 3600 * clock::kNanosPerSecond;
 // unchanged when neither applies.
 std::unique_ptr<AudioSource> wrap_node_source(
     std::unique_ptr<AudioSource> source, const InputUri& uri, const AudioSourceOptions& options,
-    clock::Clock& clock, const std::filesystem::path& record_dir, const std::string& name);
-std::unique_ptr<VideoSource> wrap_node_source(
-    std::unique_ptr<VideoSource> source, const InputUri& uri, const VideoSourceOptions& options,
-    clock::Clock& clock, const std::filesystem::path& record_dir, const std::string& name);
-std::unique_ptr<StereoSource> wrap_node_source(
-    std::unique_ptr<StereoSource> source, const InputUri& uri, const StereoSourceOptions& options,
     clock::Clock& clock, const std::filesystem::path& record_dir, const std::string& name);
 
 }  // namespace sigtrack::sources
