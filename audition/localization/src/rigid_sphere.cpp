@@ -15,9 +15,12 @@ namespace sigtrack::audition {
 namespace {
 
 // For large orders at small mu, y_m and y_m' overflow: a term whose denominator is infinite is
-// zero, so ask Boost.Math for inf instead of an exception.
+// zero, so ask Boost.Math for inf instead of an exception. In double, not promoted to long double
+// (Boost's default): the series stops at 1e-13 of its largest term, well above double's rounding,
+// and long double made the table of a head the largest part of sig-sound's start.
 using SeriesPolicy = boost::math::policies::policy<
-    boost::math::policies::overflow_error<boost::math::policies::ignore_error>>;
+    boost::math::policies::overflow_error<boost::math::policies::ignore_error>,
+    boost::math::policies::promote_double<false>>;
 
 // The series is summed until this many successive coefficients are below kRelativeTolerance of
 // the largest one (|P_m| <= 1, so the rest adds less than that), with a hard limit on terms.
