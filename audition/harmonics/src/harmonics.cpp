@@ -104,7 +104,12 @@ class Grouper {
     const double tol = config_.harmonicity_tolerance;
     const int max_n = config_.max_harmonic_number;
     int count = 0;
-    for (std::size_t j = 0; j < peaks_.size(); ++j) {
+    // Peaks ascend: those below (1 - tol) F0 are nearest to no harmonic n >= 1 within tol.
+    const double lowest_hz = (1.0 - tol) * f0;
+    const auto first = std::partition_point(
+        peaks_.begin(), peaks_.end(),
+        [lowest_hz](const SpectralPeak& p) { return p.frequency_hz < lowest_hz; });
+    for (auto j = static_cast<std::size_t>(first - peaks_.begin()); j < peaks_.size(); ++j) {
       const NearestHarmonic h = nearest_harmonic(peaks_[j].frequency_hz / f0);
       if (h.number > max_n) break;  // peaks ascend: every later one is above max_n too
       if (h.number < 1 || h.distance > tol) continue;
@@ -215,7 +220,10 @@ class Grouper {
 }  // namespace
 
 NearestHarmonic nearest_harmonic(double ratio) {
-  const double n = std::round(ratio);
+  // Peak-to-F0 ratios are positive: truncating ratio + 0.5 is std::round there, without the
+  // libm call that was a tenth of the grouping's time (candidates x peaks per frame).
+  const double n = ratio >= 0.0 && ratio < 1e9 ? static_cast<double>(static_cast<long>(ratio + 0.5))
+                                               : std::round(ratio);
   return {static_cast<int>(n), std::abs(ratio - n)};
 }
 

@@ -61,8 +61,30 @@ TabulatedModel::TabulatedModel(InterauralTable table) : table_(std::move(table))
   table_.validate();
 }
 
+void InterauralModel::at_frequency(double frequency_hz, std::span<const double> azimuths_deg,
+                                   std::span<double> ipd_rad_out,
+                                   std::span<double> iid_db_out) const {
+  for (std::size_t i = 0; i < azimuths_deg.size(); ++i) {
+    ipd_rad_out[i] = ipd_rad(azimuths_deg[i], frequency_hz);
+    iid_db_out[i] = iid_db(azimuths_deg[i], frequency_hz);
+  }
+}
+
+TabulatedModel::FrequencyPoint TabulatedModel::frequency_point(double frequency_hz) const {
+  const InterauralTable& t = table_;
+  FrequencyPoint p{std::max(frequency_hz, 0.0), false, 0, 0.0};
+  if (p.frequency_hz >= t.max_frequency_hz()) {
+    p.above = true;
+    return p;
+  }
+  const double fi = p.frequency_hz / t.frequency_step_hz;
+  p.k0 = std::min(static_cast<int>(fi), t.frequency_count - 2);
+  p.weight = fi - p.k0;
+  return p;
+}
+
 double TabulatedModel::lookup(const std::vector<double>& values, double azimuth_deg,
-                              double frequency_hz, bool phase) const {
+                              const FrequencyPoint& f, bool phase) const {
   const InterauralTable& t = table_;
   // Azimuth: linear between the two neighbouring rows, clamped to the grid.
   double ai = t.azimuth_count > 1 ? (azimuth_deg - t.azimuth_min_deg) / t.azimuth_step_deg : 0.0;
@@ -71,28 +93,34 @@ double TabulatedModel::lookup(const std::vector<double>& values, double azimuth_
   const int a1 = std::min(a0 + 1, t.azimuth_count - 1);
   const double aw = ai - a0;
   // Frequency: linear between columns; above the table, see the header.
-  const double f = std::max(frequency_hz, 0.0);
-  const int last = t.frequency_count - 1;
   auto at_frequency = [&](int row) {
-    if (f >= t.max_frequency_hz()) {
-      const double v = values[t.index(row, last)];
-      return phase ? v * f / t.max_frequency_hz() : v;
+    if (f.above) {
+      const double v = values[t.index(row, t.frequency_count - 1)];
+      return phase ? v * f.frequency_hz / t.max_frequency_hz() : v;
     }
-    const double fi = f / t.frequency_step_hz;
-    const int k0 = std::min(static_cast<int>(fi), last - 1);
-    const double fw = fi - k0;
-    return (1.0 - fw) * values[t.index(row, k0)] + fw * values[t.index(row, k0 + 1)];
+    return (1.0 - f.weight) * values[t.index(row, f.k0)] +
+           f.weight * values[t.index(row, f.k0 + 1)];
   };
   const double v0 = at_frequency(a0);
   return a1 == a0 ? v0 : (1.0 - aw) * v0 + aw * at_frequency(a1);
 }
 
 double TabulatedModel::ipd_rad(double azimuth_deg, double frequency_hz) const {
-  return lookup(table_.ipd_rad, azimuth_deg, frequency_hz, true);
+  return lookup(table_.ipd_rad, azimuth_deg, frequency_point(frequency_hz), true);
 }
 
 double TabulatedModel::iid_db(double azimuth_deg, double frequency_hz) const {
-  return lookup(table_.iid_db, azimuth_deg, frequency_hz, false);
+  return lookup(table_.iid_db, azimuth_deg, frequency_point(frequency_hz), false);
+}
+
+void TabulatedModel::at_frequency(double frequency_hz, std::span<const double> azimuths_deg,
+                                  std::span<double> ipd_rad_out,
+                                  std::span<double> iid_db_out) const {
+  const FrequencyPoint f = frequency_point(frequency_hz);
+  for (std::size_t i = 0; i < azimuths_deg.size(); ++i) {
+    ipd_rad_out[i] = lookup(table_.ipd_rad, azimuths_deg[i], f, true);
+    iid_db_out[i] = lookup(table_.iid_db, azimuths_deg[i], f, false);
+  }
 }
 
 InterauralTable tabulate(const InterauralModel& model, const AzimuthGridConfig& azimuth,

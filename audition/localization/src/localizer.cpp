@@ -4,6 +4,7 @@
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -219,29 +220,32 @@ HarmonicSrpLocalizer::HarmonicSrpLocalizer(const LocalizationConfig& config,
 std::vector<double> HarmonicSrpLocalizer::steered_response(std::span<const InterauralBin> bins,
                                                            int* used) const {
   const HarmonicSrpConfig& c = config_.harmonic_srp;
-  std::vector<double> score(azimuths_.size(), 0.0);
+  const std::size_t na = azimuths_.size();
+  std::vector<double> score(na, 0.0);
+  std::vector<double> ipd(na), iid(na);  // the model at one bin's frequency
   double weight_sum = 0.0;
   int n = 0;
   for (const InterauralBin& bin : bins) {
     const double f = bin.frequency_hz;
-    if (f < c.min_hz || f > c.max_hz || !(std::abs(bin.cross) > 0.0)) continue;
+    const double cross = std::abs(bin.cross);
+    if (f < c.min_hz || f > c.max_hz || !(cross > 0.0)) continue;
     const double w = c.weighting == SrpWeighting::kEqual
                          ? 1.0
                          : std::pow(interaural_coherence(bin), c.coherence_exponent);
     if (!(w > 0.0)) continue;
     const double phase = std::arg(bin.cross);
     const double trace = bin.power_left + bin.power_right;
-    for (std::size_t i = 0; i < azimuths_.size(); ++i) {
-      const double ipd = model_->ipd_rad(azimuths_[i], f);
+    model_->at_frequency(f, azimuths_, ipd, iid);
+    for (std::size_t i = 0; i < na; ++i) {
       if (c.interaural_level && trace > 0.0) {
         // a^H R a / (|a|^2 tr R) with R = [P_L C; C* P_R], in [0, 1]; mapped to [-1, 1] like the
-        // phase-only cosine (0 = no evidence either way).
-        const double rho = std::pow(10.0, model_->iid_db(azimuths_[i], f) / 20.0);
-        const double power = rho * bin.power_left + bin.power_right / rho +
-                             2.0 * std::abs(bin.cross) * std::cos(phase - ipd);
+        // phase-only cosine (0 = no evidence either way). rho = 10^(IID / 20).
+        const double rho = std::exp(iid[i] * (std::numbers::ln10 / 20.0));
+        const double power =
+            rho * bin.power_left + bin.power_right / rho + 2.0 * cross * std::cos(phase - ipd[i]);
         score[i] += w * (2.0 * power / ((rho + 1.0 / rho) * trace) - 1.0);
       } else {
-        score[i] += w * std::cos(phase - ipd);
+        score[i] += w * std::cos(phase - ipd[i]);
       }
     }
     weight_sum += w;

@@ -60,6 +60,7 @@ struct AuditionPipeline::Impl {
   Stft stft;
   PeakDetector peaks;
   HarmonicTracker tracker;
+  std::shared_ptr<const InterauralModel> model;  // built once: a sphere or SOFA table takes a while
   std::unique_ptr<Localizer> localizer;
   bool gcc_phat = false;
   std::optional<MotorNoiseCanceller> canceller;
@@ -109,7 +110,8 @@ struct AuditionPipeline::Impl {
         stft(config.spectrum.stft),
         peaks(config.spectrum),
         tracker(config.harmonics, stft.frame_period_s()),
-        localizer(make_localizer(config.localization)),
+        model(make_interaural_model(config.localization)),
+        localizer(make_localizer(config.localization, model)),
         gcc_phat(config.localization.method == LocalizationMethod::kGccPhat),
         comb(config.localization.method == LocalizationMethod::kHarmonicSrp &&
              config.localization.harmonic_srp.comb) {
@@ -549,7 +551,7 @@ std::string AuditionPipeline::describe() const {
       : c.localization.method == LocalizationMethod::kHarmonicSrp
           ? "harmonic steered response (coherence-weighted PHAT)"
           : "paper (IPD+IID, Dempster-Shafer)",
-      make_interaural_model(c.localization)->describe(), impl_->format.channels,
+      impl_->model->describe(), impl_->format.channels,
       impl_->canceller ? ", NLMS motor-noise cancellation"
                        : ", two-channel motor-noise suppression");
 }

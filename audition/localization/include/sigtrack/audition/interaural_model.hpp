@@ -8,6 +8,7 @@
 // the left. The IPD is returned unwrapped (it may exceed pi): the localizer wraps differences.
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ class InterauralModel {
   virtual double ipd_rad(double azimuth_deg, double frequency_hz) const = 0;
   virtual double iid_db(double azimuth_deg, double frequency_hz) const = 0;
   virtual std::string describe() const = 0;
+  // Both at one frequency for each of `azimuths_deg` (a localizer's grid, once per bin): the
+  // values of the calls above; a table interpolates the frequency once for all azimuths.
+  virtual void at_frequency(double frequency_hz, std::span<const double> azimuths_deg,
+                            std::span<double> ipd_rad, std::span<double> iid_db) const;
 };
 
 // The papers' auditory epipolar geometry: a path difference r (theta + sin theta) round a head of
@@ -83,10 +88,20 @@ class TabulatedModel final : public InterauralModel {
   double ipd_rad(double azimuth_deg, double frequency_hz) const override;
   double iid_db(double azimuth_deg, double frequency_hz) const override;
   std::string describe() const override { return table_.description; }
+  void at_frequency(double frequency_hz, std::span<const double> azimuths_deg,
+                    std::span<double> ipd_rad, std::span<double> iid_db) const override;
   const InterauralTable& table() const { return table_; }
 
  private:
-  double lookup(const std::vector<double>& values, double azimuth_deg, double frequency_hz,
+  // Where a frequency falls between the table's columns.
+  struct FrequencyPoint {
+    double frequency_hz;
+    bool above;  // at or above the last column (see the header comment)
+    int k0;
+    double weight;  // of column k0 + 1
+  };
+  FrequencyPoint frequency_point(double frequency_hz) const;
+  double lookup(const std::vector<double>& values, double azimuth_deg, const FrequencyPoint& f,
                 bool phase) const;
   InterauralTable table_;
 };
