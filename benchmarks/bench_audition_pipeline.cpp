@@ -14,7 +14,10 @@
 //                                process() call). Counters in microseconds: p50_us, p99_us,
 //                                max_us; the call alone: call_wall_p99_us, and its thread CPU
 //                                time call_cpu_p50_us / call_cpu_p99_us (without the waits of a
-//                                machine shared with other work).
+//                                machine shared with other work). Apart: events given out by the
+//                                block that completed their frame (at_once_p99_us) and events
+//                                the voicing gate held back until their track passed it
+//                                (voicing.hold_back_ms; held_p50_us, held_p99_us, held_share).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -156,7 +159,7 @@ double thread_cpu_us() {
 }
 
 void BM_Latency(benchmark::State& state, const std::string& method, const std::string& head) {
-  std::vector<double> total_us, wall_us, cpu_us;
+  std::vector<double> total_us, wall_us, cpu_us, at_once_us, held_us;
   std::uint64_t n_events = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -186,7 +189,10 @@ void BM_Latency(benchmark::State& state, const std::string& method, const std::s
         // The event's frame: frame_samples from its capture time (its first sample).
         const double frame_end_us = static_cast<double>(e.header().capture_time_ns()) / 1e3 +
                                     1e6 * static_cast<double>(frame) / kFs;
-        total_us.push_back(std::max(0.0, block_end_us - frame_end_us) + call_us);
+        const double wait_us = std::max(0.0, block_end_us - frame_end_us);
+        total_us.push_back(wait_us + call_us);
+        // Within a microsecond of its frame's end: given out by the block that completed it.
+        (wait_us < 1.0 ? at_once_us : held_us).push_back(wait_us + call_us);
         wall_us.push_back(call_us);
         cpu_us.push_back(call_cpu_us);
         ++n_events;
@@ -197,6 +203,12 @@ void BM_Latency(benchmark::State& state, const std::string& method, const std::s
   state.counters["p50_us"] = percentile(total_us, 0.50);
   state.counters["p99_us"] = percentile(total_us, 0.99);
   state.counters["max_us"] = percentile(total_us, 1.0);
+  state.counters["at_once_p99_us"] = percentile(at_once_us, 0.99);
+  state.counters["held_p50_us"] = percentile(held_us, 0.50);
+  state.counters["held_p99_us"] = percentile(held_us, 0.99);
+  state.counters["held_share"] =
+      total_us.empty() ? 0.0
+                       : static_cast<double>(held_us.size()) / static_cast<double>(total_us.size());
   state.counters["call_wall_p99_us"] = percentile(wall_us, 0.99);
   state.counters["call_cpu_p50_us"] = percentile(cpu_us, 0.50);
   state.counters["call_cpu_p99_us"] = percentile(cpu_us, 0.99);
@@ -204,8 +216,13 @@ void BM_Latency(benchmark::State& state, const std::string& method, const std::s
       benchmark::Counter(kClipS, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// The paper's method and the baseline with the head models a robot would use: the papers'
-// epipolar geometry, the rigid sphere and measured KEMAR transfer functions.
+// The default (harmonic steered response, sphere), the paper's method and the baseline with the
+// head models a robot would use: the papers' epipolar geometry, the rigid sphere and measured
+// KEMAR transfer functions.
+BENCHMARK_CAPTURE(BM_Process, harmonic_srp_sphere, std::string("harmonic_srp"),
+                  std::string("sphere"))
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Process, paper_epipolar, std::string("paper"), std::string("epipolar"))
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
@@ -218,6 +235,11 @@ BENCHMARK_CAPTURE(BM_Process, paper_sofa, std::string("paper"), std::string("sof
 BENCHMARK_CAPTURE(BM_Process, gcc_phat_sphere, std::string("gcc_phat"), std::string("sphere"))
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Latency, harmonic_srp_sphere, std::string("harmonic_srp"),
+                  std::string("sphere"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK_CAPTURE(BM_Latency, paper_sphere, std::string("paper"), std::string("sphere"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
