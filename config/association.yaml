@@ -78,6 +78,9 @@ association:
     # as joining it (joining_id: the same person, not a second one) while the 50 %-of-1 s rule
     # accumulates, for at most window_ms from its first such tick; then it is its own track again.
     publish_joining: true
+    # Ours: two association streams of one person side by side (types.hpp) are merged: a stale
+    # face or a voice's second sound stream kept them apart in the closed loop.
+    merge_coinciding: true
     # Ours: a new track named by the face an ended track carried up to this long ago takes the
     # ended track's id (re-identification of a person who was silent and out of sight; 0: off).
     identity_memory_ms: 60000

@@ -31,8 +31,7 @@ AssociationSettings load_association_settings(const config::Section& a) {
         "sound_max_azimuth_diff_deg", f.sound_max_azimuth_diff_deg, 0.0, 180.0);
     in.sound_refine_window_deg =
         sf->get_in_range<double>("sound_refine_window_deg", in.sound_refine_window_deg, 0.0, 180.0);
-    in.sound_drop_motor_noise =
-        sf->get<bool>("sound_drop_motor_noise", in.sound_drop_motor_noise);
+    in.sound_drop_motor_noise = sf->get<bool>("sound_drop_motor_noise", in.sound_drop_motor_noise);
     f.harmonic_tolerance =
         sf->get_in_range<double>("harmonic_tolerance", f.harmonic_tolerance, 0.0, 0.5);
     f.max_harmonic_number =
@@ -64,8 +63,7 @@ AssociationSettings load_association_settings(const config::Section& a) {
     f.merge_duplicates = sf->get<bool>("merge_duplicates", f.merge_duplicates);
     f.duplicate_quick_ticks =
         sf->get_in_range<int>("duplicate_quick_ticks", f.duplicate_quick_ticks, 0, 1000);
-    f.sound_streams_by_place =
-        sf->get<bool>("sound_streams_by_place", f.sound_streams_by_place);
+    f.sound_streams_by_place = sf->get<bool>("sound_streams_by_place", f.sound_streams_by_place);
     f.duplicate_gate_factor =
         sf->get_in_range<double>("duplicate_gate_factor", f.duplicate_gate_factor, 1.0, 10.0);
     f.reliability_age_ms =
@@ -100,6 +98,7 @@ AssociationSettings load_association_settings(const config::Section& a) {
     r.check_location_on_name_association =
         ar->get<bool>("check_location_on_name_association", r.check_location_on_name_association);
     r.publish_joining = ar->get<bool>("publish_joining", r.publish_joining);
+    r.merge_coinciding = ar->get<bool>("merge_coinciding", r.merge_coinciding);
     r.identity_memory_ms =
         ar->get_in_range<double>("identity_memory_ms", r.identity_memory_ms, 0.0, 8.64e7);
     r.identity_min_vote_ratio =

@@ -185,9 +185,14 @@ bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location
     g->start_ns = std::min(g->start_ns, joiner.start_ns());
     return true;
   }
-  // Two association streams: the older one takes the other's members.
-  AssociationStream* keep = ga->start_ns <= gb->start_ns ? ga : gb;
-  AssociationStream* gone = keep == ga ? gb : ga;
+  merge_associations(*ga, *gb);
+  return true;
+}
+
+void Associator::merge_associations(AssociationStream& ga, AssociationStream& gb) {
+  // The older one takes the other's members.
+  AssociationStream* keep = ga.start_ns <= gb.start_ns ? &ga : &gb;
+  AssociationStream* gone = keep == &ga ? &gb : &ga;
   if (keep->voice_f0_hz <= 0.0) keep->voice_f0_hz = gone->voice_f0_hz;
   for (const auto k : gone->members) {
     keep->members.push_back(k);
@@ -196,7 +201,87 @@ bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location
   gone->members.clear();
   gone->ended = true;
   ++stats_.merges;
-  return true;
+}
+
+std::string Associator::member_label(const AssociationStream& a, Modality m) const {
+  for (const auto k : a.members)
+    if (const Stream* s = formation_.find(k); s != nullptr && !s->ended() && s->modality() == m)
+      return s->label() == "unknown" ? std::string() : s->label();
+  return {};
+}
+
+void Associator::merge_coinciding(Nanos t_ns) {
+  const auto& rules = settings_.association;
+  if (!rules.merge_coinciding) return;
+  // Association keys in the pair histories: bit 31 set, apart from the streams' keys.
+  constexpr std::uint64_t kAssociationBit = std::uint64_t{1} << 31;
+  constexpr Modality kTypes[] = {Modality::kSound, Modality::kFace, Modality::kStereo,
+                                 Modality::kSpeaker};
+  // The member of type m that is not ended (nullptr if none), and whether any member is live.
+  auto member = [&](const AssociationStream& g, Modality m) -> Stream* {
+    for (const auto k : g.members)
+      if (Stream* s = formation_.find(k); s != nullptr && !s->ended() && s->modality() == m)
+        return s;
+    return nullptr;
+  };
+  auto observed = [&](const AssociationStream& g) {
+    return std::any_of(g.members.begin(), g.members.end(), [&](std::uint64_t k) {
+      const Stream* s = formation_.find(k);
+      return s != nullptr && live(*s, t_ns);
+    });
+  };
+  for (std::size_t i = 0; i < associations_.size(); ++i) {
+    for (std::size_t j = i + 1; j < associations_.size(); ++j) {
+      AssociationStream& a = associations_[i];
+      AssociationStream& b = associations_[j];
+      if (a.ended || b.ended || !a.position.located() || !b.position.located()) continue;
+      bool same = azimuth_distance_deg(a.position.azimuth_deg, b.position.azimuth_deg) <=
+                  rules.sound_face_max_azimuth_diff_deg;
+      // At most one name among both's faces and speakers.
+      std::string name;
+      for (const AssociationStream* g : {&a, &b})
+        for (const Modality m : {Modality::kFace, Modality::kSpeaker}) {
+          const std::string n = member_label(*g, m);
+          if (n.empty()) continue;
+          if (!name.empty() && n != name) same = false;
+          name = n;
+        }
+      const std::uint64_t ka = a.key | kAssociationBit;
+      const std::uint64_t kb = b.key | kAssociationBit;
+      record_pair(ka, kb, same);
+      if (!same || !(close_fraction(ka, kb) > rules.min_close_fraction)) continue;
+      // Both observed now: a stale association beside a live one may be somebody who left
+      // (merging those cost identity in the four-in-turn recordings).
+      if (!observed(a) || !observed(b)) continue;
+      // Two live members of one type are two people side by side (talkers crossing).
+      bool two_live = false;
+      for (const Modality m : kTypes) {
+        const Stream* in_a = member(a, m);
+        const Stream* in_b = member(b, m);
+        two_live = two_live ||
+                   (in_a != nullptr && in_b != nullptr && live(*in_a, t_ns) && live(*in_b, t_ns));
+      }
+      if (two_live) continue;
+      // Of a live and a dormant member of one type, the live one stays.
+      for (const Modality m : kTypes) {
+        Stream* in_a = member(a, m);
+        Stream* in_b = member(b, m);
+        if (in_a == nullptr || in_b == nullptr) continue;
+        const bool a_stays = in_a->last_event_ns() >= in_b->last_event_ns();
+        remove_member(a_stays ? b : a, (a_stays ? in_b : in_a)->key());
+      }
+      merge_associations(a, b);
+      ++stats_.coinciding_merged;
+    }
+  }
+}
+
+unsigned Associator::live_types(const AssociationStream& a) const {
+  unsigned bits = 0;
+  for (const auto k : a.members)
+    if (const Stream* m = formation_.find(k); m != nullptr && !m->ended())
+      bits |= modality_bit(m->modality());
+  return bits;
 }
 
 bool Associator::same_voice_or_unknown(const Stream& a, const Stream& b) const {
@@ -458,6 +543,8 @@ void Associator::tick(Nanos t_ns, std::vector<std::uint64_t>& ended) {
   inter_level(t_ns);
   higher_level(t_ns);
   deassociate_diverged(t_ns);
+  update_positions(t_ns);
+  merge_coinciding(t_ns);
   update_positions(t_ns);
   mark_sound_in_view();
   update_joining(t_ns);

@@ -299,5 +299,56 @@ TEST(Ids, AssociationContinuesTheOldestMembersId) {
   ASSERT_NE(find(d.last(), a[0].member_ids(0)), nullptr);
 }
 
+// Ours (association_rules.merge_coinciding): one person's two association streams. The first
+// voice stream (F0 380 Hz, a split of the voice) and the stereo object form one from 0 s; the
+// voice stops at 2 s (dormant: it stays a member for 3 s). From 2 s a second voice stream
+// (220 Hz) and the face, 1 m further than the stereo range (outside the face-stereo gate), form
+// another: its sound may not meet the first's (a common type, paper 2 §3.5). Side by side for
+// more than half of 1 s, they become one, the live sound staying. Not when the first voice is
+// back at 2.7 s, before that (two live voices: two people side by side), nor when the first is
+// all dormant (its stereo object gone too: maybe somebody who left), nor when a face and a
+// speaker name two people, nor with the rule off.
+TEST(Coinciding, OnePersonsTwoAssociationsBecomeOne) {
+  struct Case {
+    const char* what;
+    bool rule;
+    bool first_voice_back;
+    const char* speaker_name;  // of a speaker stream in the second association ("": none)
+    double stereo_until_s;
+    std::size_t at_4_5_s;
+  };
+  for (const auto& c : std::vector<Case>{{"merged", true, false, "", 5.0, 1},
+                                         {"rule off", false, false, "", 5.0, 2},
+                                         {"two live voices", true, true, "", 5.0, 2},
+                                         {"the first all dormant", true, false, "", 2.0, 2},
+                                         {"two names", true, false, "mr_b", 5.0, 2}}) {
+    AssociationSettings settings = exact();
+    settings.association.merge_coinciding = c.rule;
+    Driver d(settings);
+    d.every(0.0, 2.0, 0.03, [](double t) { return sound(t, 0.0, 380.0); });
+    if (c.first_voice_back) d.every(2.7, 5.0, 0.03, [](double t) { return sound(t, 0.0, 380.0); });
+    d.every(0.0, c.stereo_until_s, 0.05, [](double t) { return stereo(t + 0.002, 0.0, 2.0); });
+    d.every(2.0, 5.0, 0.03, [](double t) { return sound(t + 0.001, 1.0, 220.0); });
+    d.every(2.0, 5.0, 0.15, [](double t) { return face(t + 0.003, 1.0, 3.0, "mr_a"); });
+    if (*c.speaker_name != 0)
+      d.every(2.0, 5.0, 0.2, [&](double t) { return speaker(t + 0.004, c.speaker_name); });
+    d.process_until(4.5);
+    EXPECT_EQ(associations(d.last()), c.at_4_5_s) << c.what;
+    if (c.at_4_5_s != 1) continue;
+    // The merged one holds the live voice, the face and the stereo object.
+    const auto assoc = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(assoc.size(), 1U);
+    bool live_voice = false, has_face = false, has_stereo = false;
+    for (const auto id : assoc[0].member_ids()) {
+      const v1::Stream* m = find(d.last(), id);
+      if (m == nullptr) continue;
+      live_voice = live_voice || (m->kind() == v1::STREAM_SOUND && std::abs(m->f0_hz() - 220) < 20);
+      has_face = has_face || m->kind() == v1::STREAM_FACE;
+      has_stereo = has_stereo || m->kind() == v1::STREAM_STEREO;
+    }
+    EXPECT_TRUE(live_voice && has_face && has_stereo) << c.what;
+  }
+}
+
 }  // namespace
 }  // namespace sigtrack::association

@@ -199,6 +199,15 @@ struct AssociationRules {
   // second one. This lasts at most window_ms from the stream's first such tick; a stream the rule
   // has not associated by then is its own track again. The rule itself is unchanged.
   bool publish_joining = true;
+  // Ours: two association streams within sound_face_max_azimuth_diff_deg of each other for more
+  // than min_close_fraction of window_ms, both with a member observed now, whose faces and
+  // speakers name at most one person, and without two live members of one type (two people
+  // side by side, talkers crossing), are one person's: the older takes the other's members, and
+  // of a live and a dormant member of one type the live one stays (paper 2 §3.5 lets no
+  // association hold two). In the closed loop a stale face or a voice's second sound stream kept
+  // two associations of one person side by side for seconds: their common type forbade the
+  // lower-level rule to merge them.
+  bool merge_coinciding = false;
   // Ours (re-identification, standard multi-object tracking practice): a person's face ID names
   // their published track; when a new track is named by a face that an ended track carried up to
   // identity_memory_ms ago, and no live track carries it, the new track takes the ended one's id

@@ -67,6 +67,7 @@ struct AssociatorStats {
   std::uint64_t dissolved = 0;
   std::uint64_t refused_contradictions = 0;
   std::uint64_t duplicates_merged = 0;
+  std::uint64_t coinciding_merged = 0;  // association streams of one person merged (ours)
 };
 
 class Associator {
@@ -108,6 +109,11 @@ class Associator {
   };
   AssociationStream* group_of(const Stream& s);
   unsigned types_of(const Stream& s) const;
+  unsigned live_types(const AssociationStream& a) const;  // of its members not ended
+  void merge_associations(AssociationStream& a, AssociationStream& b);
+  void merge_coinciding(Nanos t_ns);
+  // The label of a's member of modality m ("" when none or unknown).
+  std::string member_label(const AssociationStream& a, Modality m) const;
   bool live(const Stream& s, Nanos t_ns) const;
   void remove_member(AssociationStream& a, std::uint64_t key);
   void dissolve_if_single(AssociationStream& a);
