@@ -132,6 +132,33 @@ TEST(NodeRuntime, StampsEventsAndPublishesStatus) {
   sound.shutdown();
 }
 
+// A sensor listens from start(), before it publishes anything: a subscriber is connected by the
+// time the first event goes out, and that event arrives. (Opened at the first publish, the port
+// appeared only then, and a subscriber in reconnect back-off lost the first seconds of a scene.)
+TEST(NodeRuntime, ListensFromStartSoTheFirstEventReachesSubscribers) {
+  const auto ports = testing::free_ports(2);
+  const auto d = two_node_deployment(ports[0], ports[1]);
+  NodeRuntime sound(settings("sound", d));
+  NodeRuntime association(settings("association", d));
+  sound.start();
+  association.start();
+  std::atomic<bool> connected{false};
+  std::atomic<int> received{0};
+  association.subscribe(
+      "sound", {v1::SOUND_EVENT},
+      [&](v1::MessageType, const std::string&, const auto&) { ++received; },
+      [&](bool up) { connected = connected || up; });
+  ASSERT_TRUE(wait_until([&] { return connected.load(); }, 10s))
+      << "sound published nothing yet, and nobody could connect to it";
+  ASSERT_TRUE(
+      wait_until([&] { return sound.publisher().subscriber_count(v1::SOUND_EVENT) == 1; }, 10s));
+  v1::SoundEvent e;
+  sound.publish_event(e, sound.clock().now_ns());
+  EXPECT_TRUE(wait_until([&] { return received == 1; }, 10s));
+  association.shutdown();
+  sound.shutdown();
+}
+
 TEST(NodeRuntime, StopIsRequestedAndAwaited) {
   const auto ports = testing::free_ports(2);
   const auto d = two_node_deployment(ports[0], ports[1]);

@@ -58,9 +58,10 @@ class NodeRuntime {
   transport::Executor& executor() { return executor_; }
   const transport::TransportOptions& options() const { return options_; }
 
-  // Starts the I/O threads, the status timer, and clock sync with the master (when not the master).
+  // Starts the I/O threads, the status timer, and clock sync with the master (when not the master),
+  // and listens on the node's port when the deployment (or --listen) gives it one.
   void start();
-  // The node's publisher, listening on its deployment port (created on first use).
+  // The node's publisher, listening on its deployment port (created by start() or on first use).
   transport::Publisher& publisher();
   // Subscribes to `topics` of deployment node `node`; the handler runs on an I/O thread.
   // `on_connection` (optional) is installed before the subscription starts, so no connection
