@@ -81,6 +81,9 @@ association:
     # Ours: two association streams of one person side by side (types.hpp) are merged: a stale
     # face or a voice's second sound stream kept them apart in the closed loop.
     merge_coinciding: true
+    # Ours: no memory of a departed sound member's F0 (types.hpp): one voice's groups carry F0s
+    # 2-4x the voice's on real grouping, so the memory kept the person's next voice stream out.
+    voice_memory: false
     # Ours: a new track named by the face an ended track carried up to this long ago takes the
     # ended track's id (re-identification of a person who was silent and out of sight; 0: off).
     identity_memory_ms: 60000

@@ -99,6 +99,7 @@ AssociationSettings load_association_settings(const config::Section& a) {
         ar->get<bool>("check_location_on_name_association", r.check_location_on_name_association);
     r.publish_joining = ar->get<bool>("publish_joining", r.publish_joining);
     r.merge_coinciding = ar->get<bool>("merge_coinciding", r.merge_coinciding);
+    r.voice_memory = ar->get<bool>("voice_memory", r.voice_memory);
     r.identity_memory_ms =
         ar->get_in_range<double>("identity_memory_ms", r.identity_memory_ms, 0.0, 8.64e7);
     r.identity_min_vote_ratio =

@@ -298,7 +298,7 @@ double Associator::group_f0(const Stream& s) const {
   for (const auto k : g->members)
     if (const Stream* m = formation_.find(k); m != nullptr && m->modality() == Modality::kSound)
       return m->f0_hz();
-  return g->voice_f0_hz;
+  return settings_.association.voice_memory ? g->voice_f0_hz : 0.0;
 }
 
 Position Associator::group_position(const Stream& s, Nanos t_ns) {

@@ -153,6 +153,31 @@ TEST(Contradiction, AssociatedStreamsOnlyWithoutCommonTypes) {
   EXPECT_GT(d.engine().stats().association.refused_contradictions, 0U);
 }
 
+// Voice memory (association_rules.voice_memory): sound 110 Hz, face and stereo form an
+// association; the sound stops at 1 s and leaves after 3 s missing; the face and stereo carry on.
+// A 200 Hz sound stream at the same place from 4.2 s: with the memory it is refused (another
+// voice than the association's); without, it joins.
+TEST(Contradiction, VoiceMemoryRefusesASoundOfAnotherF0AfterTheVoiceLeft) {
+  for (const bool memory : {true, false}) {
+    AssociationSettings settings = exact();
+    settings.association.voice_memory = memory;
+    Driver d(settings);
+    d.every(0.0, 1.0, 0.03, [](double t) { return sound(t, 0.0, 110.0); });
+    d.every(0.0, 6.0, 0.15, [](double t) { return face(t + 0.003, 0.0, 2.0, "mr_a"); });
+    d.every(0.0, 6.0, 0.05, [](double t) { return stereo(t + 0.002, 0.0, 2.0); });
+    d.every(4.2, 6.0, 0.03, [](double t) { return sound(t + 0.001, 1.0, 200.0); });
+    d.process_until(5.7);
+    const auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << memory;
+    bool has_sound = false;
+    for (const auto id : a[0].member_ids()) {
+      const v1::Stream* m = find(d.last(), id);
+      has_sound = has_sound || (m != nullptr && m->kind() == v1::STREAM_SOUND);
+    }
+    EXPECT_EQ(has_sound, !memory) << memory;
+  }
+}
+
 // De-association when a member "has not been found for more than 3 sec": the face stops; 2.9 s
 // later it is a dormant member, 3.1 s later it has left and the association is dissolved (the
 // sound stream, alone, carries on under the association's id).

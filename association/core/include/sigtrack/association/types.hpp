@@ -208,6 +208,11 @@ struct AssociationRules {
   // two associations of one person side by side for seconds: their common type forbade the
   // lower-level rule to merge them.
   bool merge_coinciding = false;
+  // Ours: an association stream whose sound member left keeps that voice's F0 and takes no sound
+  // stream of another F0 (1:1 within the harmonicity tolerance). Off in the shipped config: on
+  // real grouping one voice's streams carry F0s 2-4x the voice's, varying from word to word, so
+  // the memory kept a person's next sound stream out of their own association (closed loop).
+  bool voice_memory = true;
   // Ours (re-identification, standard multi-object tracking practice): a person's face ID names
   // their published track; when a new track is named by a face that an ended track carried up to
   // identity_memory_ms ago, and no live track carries it, the new track takes the ended one's id
