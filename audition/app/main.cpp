@@ -157,6 +157,7 @@ int run(node::NodeContext& ctx, const Options& o) {
                         s.header().local_capture_time_ns());
                   });
     rt->start();
+    rt->listen();  // subscribers connect before the first event (node_runtime.hpp)
   }
 
   std::vector<v1::SoundEvent> events;

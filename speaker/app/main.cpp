@@ -358,6 +358,7 @@ int run(node::NodeContext& ctx, const Options& o) {
                     sim::update_from_motor_state(*body_yaw, static_cast<const v1::MotorState&>(m));
                   });
     rt->start();
+    rt->listen();  // subscribers connect before the first event (node_runtime.hpp)
   }
 
   std::uint64_t sequence = 0;

@@ -20,8 +20,8 @@
 #include "sigtrack/sim/live_sources.hpp"
 #include "sigtrack/sim/scene.hpp"
 #include "sigtrack/sources/input_uri.hpp"
-#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/sources/stereo_source.hpp"
+#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/stereo/stereo_pipeline.hpp"
 #include "sigtrack/wire/messages.hpp"
 
@@ -168,6 +168,7 @@ int run_node(node::NodeContext& ctx, const Options& o) {
                     });
     }
     rt->start();
+    rt->listen();  // subscribers connect before the first event (node_runtime.hpp)
   }
 
   std::uint64_t sequence = 0;

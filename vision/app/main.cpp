@@ -315,6 +315,7 @@ int run_tracker(node::NodeContext& ctx, const Options& o, const vision::VisionCo
                     sim::update_from_motor_state(*body_yaw, static_cast<const v1::MotorState&>(m));
                   });
     rt->start();
+    rt->listen();  // subscribers connect before the first event (node_runtime.hpp)
   }
   const auto stopping = [&] { return rt != nullptr && rt->stop_requested(); };
 

@@ -70,13 +70,6 @@ void NodeRuntime::start() {
     started_ = true;
   }
   executor_.start();
-  // Listen from the start: subscribers connect while the node still waits for its first data (a
-  // sensor held until --start-time-ns), so they take its first events. Opened on the first
-  // publish instead, the port appeared only when the scene began, and the subscribers' reconnect
-  // back-off (up to reconnect_max_ms) lost its first seconds: association took sound from 1.2 s,
-  // face from 2.2 s, speaker from 5.8 s of the demo's scene.
-  if (settings_.listen_override || settings_.deployment.find(settings_.node_name) != nullptr)
-    publisher();
   asio::post(timers_->strand, [this] { arm_status_timer(); });
   if (!is_time_master()) start_clock_sync();
 }

@@ -132,16 +132,18 @@ TEST(NodeRuntime, StampsEventsAndPublishesStatus) {
   sound.shutdown();
 }
 
-// A sensor listens from start(), before it publishes anything: a subscriber is connected by the
+// A sensor listens from listen(), before it publishes anything: a subscriber is connected by the
 // time the first event goes out, and that event arrives. (Opened at the first publish, the port
 // appeared only then, and a subscriber in reconnect back-off lost the first seconds of a scene.)
-TEST(NodeRuntime, ListensFromStartSoTheFirstEventReachesSubscribers) {
+// A node that only subscribes (sig-probe, a bag) does not take its deployment port.
+TEST(NodeRuntime, ListenBeforeTheFirstEventSoItReachesSubscribers) {
   const auto ports = testing::free_ports(2);
   const auto d = two_node_deployment(ports[0], ports[1]);
   NodeRuntime sound(settings("sound", d));
   NodeRuntime association(settings("association", d));
   sound.start();
   association.start();
+  sound.listen();
   std::atomic<bool> connected{false};
   std::atomic<int> received{0};
   association.subscribe(

@@ -58,11 +58,15 @@ class NodeRuntime {
   transport::Executor& executor() { return executor_; }
   const transport::TransportOptions& options() const { return options_; }
 
-  // Starts the I/O threads, the status timer, and clock sync with the master (when not the master),
-  // and listens on the node's port when the deployment (or --listen) gives it one.
+  // Starts the I/O threads, the status timer, and clock sync with the master (when not the master).
   void start();
-  // The node's publisher, listening on its deployment port (created by start() or on first use).
+  // The node's publisher, listening on its deployment port (created on first use).
   transport::Publisher& publisher();
+  // Listens on the node's port now, before anything is published. A sensor node calls it at its
+  // start: held until the scene or recording begins, it opened its port only with its first
+  // event, and subscribers in reconnect back-off (up to reconnect_max_ms) then lost the first
+  // seconds (demo: association took sound from 1.2 s, speaker from 5.8 s of the scene).
+  void listen() { publisher(); }
   // Subscribes to `topics` of deployment node `node`; the handler runs on an I/O thread.
   // `on_connection` (optional) is installed before the subscription starts, so no connection
   // can be missed.
