@@ -152,11 +152,13 @@ class RecordingStereoSource final : public StereoSource {
   VideoTrack right_;
 };
 
-class HeldVideoSource final : public VideoSource {
+// A camera or a stereo pair held until its start (both give frames at a rate and a size).
+template <class Source>
+class HeldFrameSource final : public Source {
  public:
-  HeldVideoSource(std::unique_ptr<VideoSource> inner, StartHold hold)
+  HeldFrameSource(std::unique_ptr<Source> inner, StartHold hold)
       : inner_(std::move(inner)), hold_(hold) {}
-  std::optional<VideoFrame> read() override {
+  auto read() -> decltype(std::declval<Source&>().read()) override {
     hold_.before_read();
     return inner_->read();
   }
@@ -165,24 +167,7 @@ class HeldVideoSource final : public VideoSource {
   std::string describe() const override { return inner_->describe(); }
 
  private:
-  std::unique_ptr<VideoSource> inner_;
-  StartHold hold_;
-};
-
-class HeldStereoSource final : public StereoSource {
- public:
-  HeldStereoSource(std::unique_ptr<StereoSource> inner, StartHold hold)
-      : inner_(std::move(inner)), hold_(hold) {}
-  std::optional<StereoFramePair> read() override {
-    hold_.before_read();
-    return inner_->read();
-  }
-  double fps() const override { return inner_->fps(); }
-  cv::Size size() const override { return inner_->size(); }
-  std::string describe() const override { return inner_->describe(); }
-
- private:
-  std::unique_ptr<StereoSource> inner_;
+  std::unique_ptr<Source> inner_;
   StartHold hold_;
 };
 
@@ -205,8 +190,8 @@ std::unique_ptr<VideoSource> wrap_node_source(std::unique_ptr<VideoSource> sourc
                                               const VideoSourceOptions& options,
                                               clock::Clock& clock, const fs::path& record_dir,
                                               const std::string& name) {
-  return details::wrap<HeldVideoSource>(std::move(source), uri, options, clock, record_dir, name,
-                                        &record_video_source);
+  return details::wrap<HeldFrameSource<VideoSource>>(std::move(source), uri, options, clock,
+                                                     record_dir, name, &record_video_source);
 }
 
 std::unique_ptr<StereoSource> wrap_node_source(std::unique_ptr<StereoSource> source,
@@ -214,8 +199,8 @@ std::unique_ptr<StereoSource> wrap_node_source(std::unique_ptr<StereoSource> sou
                                                const StereoSourceOptions& options,
                                                clock::Clock& clock, const fs::path& record_dir,
                                                const std::string& name) {
-  return details::wrap<HeldStereoSource>(std::move(source), uri, options, clock, record_dir, name,
-                                         &record_stereo_source);
+  return details::wrap<HeldFrameSource<StereoSource>>(std::move(source), uri, options, clock,
+                                                      record_dir, name, &record_stereo_source);
 }
 
 }  // namespace sigtrack::sources
