@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <utility>
 
 namespace sigtrack::association {
 namespace {
@@ -203,27 +204,25 @@ void Associator::merge_associations(AssociationStream& ga, AssociationStream& gb
   ++stats_.merges;
 }
 
-std::string Associator::member_label(const AssociationStream& a, Modality m) const {
+Stream* Associator::member_of(const AssociationStream& a, Modality m) {
   for (const auto k : a.members)
-    if (const Stream* s = formation_.find(k); s != nullptr && !s->ended() && s->modality() == m)
-      return s->label() == "unknown" ? std::string() : s->label();
-  return {};
+    if (Stream* s = formation_.find(k); s != nullptr && !s->ended() && s->modality() == m) return s;
+  return nullptr;
 }
 
-void Associator::merge_coinciding(Nanos t_ns) {
+std::string Associator::member_label(const AssociationStream& a, Modality m) {
+  const Stream* s = member_of(a, m);
+  return s == nullptr || s->label() == "unknown" ? std::string() : s->label();
+}
+
+bool Associator::merge_coinciding(Nanos t_ns) {
   const auto& rules = settings_.association;
-  if (!rules.merge_coinciding) return;
+  if (!rules.merge_coinciding) return false;
   // Association keys in the pair histories: bit 31 set, apart from the streams' keys.
   constexpr std::uint64_t kAssociationBit = std::uint64_t{1} << 31;
   constexpr Modality kTypes[] = {Modality::kSound, Modality::kFace, Modality::kStereo,
                                  Modality::kSpeaker};
-  // The member of type m that is not ended (nullptr if none), and whether any member is live.
-  auto member = [&](const AssociationStream& g, Modality m) -> Stream* {
-    for (const auto k : g.members)
-      if (Stream* s = formation_.find(k); s != nullptr && !s->ended() && s->modality() == m)
-        return s;
-    return nullptr;
-  };
+  bool merged = false;
   auto observed = [&](const AssociationStream& g) {
     return std::any_of(g.members.begin(), g.members.end(), [&](std::uint64_t k) {
       const Stream* s = formation_.find(k);
@@ -253,35 +252,29 @@ void Associator::merge_coinciding(Nanos t_ns) {
       // Both observed now: a stale association beside a live one may be somebody who left
       // (merging those cost identity in the four-in-turn recordings).
       if (!observed(a) || !observed(b)) continue;
-      // Two live members of one type are two people side by side (talkers crossing).
+      // The types both hold. Two live members of one type are two people side by side (talkers
+      // crossing): no merge.
+      std::vector<std::pair<Stream*, Stream*>> common;
       bool two_live = false;
       for (const Modality m : kTypes) {
-        const Stream* in_a = member(a, m);
-        const Stream* in_b = member(b, m);
-        two_live = two_live ||
-                   (in_a != nullptr && in_b != nullptr && live(*in_a, t_ns) && live(*in_b, t_ns));
+        Stream* in_a = member_of(a, m);
+        Stream* in_b = member_of(b, m);
+        if (in_a == nullptr || in_b == nullptr) continue;
+        common.emplace_back(in_a, in_b);
+        two_live = two_live || (live(*in_a, t_ns) && live(*in_b, t_ns));
       }
       if (two_live) continue;
       // Of a live and a dormant member of one type, the live one stays.
-      for (const Modality m : kTypes) {
-        Stream* in_a = member(a, m);
-        Stream* in_b = member(b, m);
-        if (in_a == nullptr || in_b == nullptr) continue;
+      for (const auto& [in_a, in_b] : common) {
         const bool a_stays = in_a->last_event_ns() >= in_b->last_event_ns();
         remove_member(a_stays ? b : a, (a_stays ? in_b : in_a)->key());
       }
       merge_associations(a, b);
       ++stats_.coinciding_merged;
+      merged = true;
     }
   }
-}
-
-unsigned Associator::live_types(const AssociationStream& a) const {
-  unsigned bits = 0;
-  for (const auto k : a.members)
-    if (const Stream* m = formation_.find(k); m != nullptr && !m->ended())
-      bits |= modality_bit(m->modality());
-  return bits;
+  return merged;
 }
 
 bool Associator::same_voice_or_unknown(const Stream& a, const Stream& b) const {
@@ -544,8 +537,7 @@ void Associator::tick(Nanos t_ns, std::vector<std::uint64_t>& ended) {
   higher_level(t_ns);
   deassociate_diverged(t_ns);
   update_positions(t_ns);
-  merge_coinciding(t_ns);
-  update_positions(t_ns);
+  if (merge_coinciding(t_ns)) update_positions(t_ns);
   mark_sound_in_view();
   update_joining(t_ns);
   reidentify(t_ns);

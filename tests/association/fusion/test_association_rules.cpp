@@ -359,6 +359,7 @@ TEST(Coinciding, OnePersonsTwoAssociationsBecomeOne) {
       d.every(2.0, 5.0, 0.2, [&](double t) { return speaker(t + 0.004, c.speaker_name); });
     d.process_until(4.5);
     EXPECT_EQ(associations(d.last()), c.at_4_5_s) << c.what;
+    EXPECT_EQ(d.engine().stats().association.coinciding_merged > 0, c.at_4_5_s == 1) << c.what;
     if (c.at_4_5_s != 1) continue;
     // The merged one holds the live voice, the face and the stereo object.
     const auto assoc = of_kind(d.last(), v1::STREAM_ASSOCIATION);

@@ -109,11 +109,13 @@ class Associator {
   };
   AssociationStream* group_of(const Stream& s);
   unsigned types_of(const Stream& s) const;
-  unsigned live_types(const AssociationStream& a) const;  // of its members not ended
   void merge_associations(AssociationStream& a, AssociationStream& b);
-  void merge_coinciding(Nanos t_ns);
-  // The label of a's member of modality m ("" when none or unknown).
-  std::string member_label(const AssociationStream& a, Modality m) const;
+  // Merges one person's association streams side by side (merge_coinciding); true if any.
+  bool merge_coinciding(Nanos t_ns);
+  // a's member of modality m that has not ended (nullptr if none), and its label ("" when none
+  // or unknown).
+  Stream* member_of(const AssociationStream& a, Modality m);
+  std::string member_label(const AssociationStream& a, Modality m);
   bool live(const Stream& s, Nanos t_ns) const;
   void remove_member(AssociationStream& a, std::uint64_t key);
   void dissolve_if_single(AssociationStream& a);
