@@ -66,7 +66,7 @@ void InterauralModel::at_frequency(double frequency_hz, std::span<const double> 
                                    std::span<double> iid_db_out) const {
   for (std::size_t i = 0; i < azimuths_deg.size(); ++i) {
     ipd_rad_out[i] = ipd_rad(azimuths_deg[i], frequency_hz);
-    iid_db_out[i] = iid_db(azimuths_deg[i], frequency_hz);
+    if (!iid_db_out.empty()) iid_db_out[i] = iid_db(azimuths_deg[i], frequency_hz);
   }
 }
 
@@ -119,7 +119,7 @@ void TabulatedModel::at_frequency(double frequency_hz, std::span<const double> a
   const FrequencyPoint f = frequency_point(frequency_hz);
   for (std::size_t i = 0; i < azimuths_deg.size(); ++i) {
     ipd_rad_out[i] = lookup(table_.ipd_rad, azimuths_deg[i], f, true);
-    iid_db_out[i] = lookup(table_.iid_db, azimuths_deg[i], f, false);
+    if (!iid_db_out.empty()) iid_db_out[i] = lookup(table_.iid_db, azimuths_deg[i], f, false);
   }
 }
 

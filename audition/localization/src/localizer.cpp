@@ -46,6 +46,7 @@ std::vector<double> ipd_distances(std::span<const InterauralBin> bins, const Int
                                   std::span<const double> azimuths_deg, double ipd_max_hz,
                                   IpdWeighting weighting, int* used) {
   std::vector<double> d(azimuths_deg.size(), 0.0);
+  std::vector<double> ipd(azimuths_deg.size());  // the model at one bin's frequency
   double weight_sum = 0.0;
   int n = 0;
   for (const InterauralBin& bin : bins) {
@@ -55,9 +56,10 @@ std::vector<double> ipd_distances(std::span<const InterauralBin> bins, const Int
     // Eq. (1) averages over the harmonics (1/n); ours may weight each by its energy.
     const double w = weighting == IpdWeighting::kEqual ? 1.0 : magnitude;
     const double p_s = std::arg(bin.cross);
+    model.at_frequency(f, azimuths_deg, ipd, {});
     for (std::size_t i = 0; i < azimuths_deg.size(); ++i) {
       // The difference of two phases is only known modulo 2 pi: take the nearest branch.
-      const double e = wrap_rad(model.ipd_rad(azimuths_deg[i], f) - p_s);
+      const double e = wrap_rad(ipd[i] - p_s);
       d[i] += w * e * e / f;
     }
     weight_sum += w;
@@ -173,6 +175,7 @@ GccPhatLocalizer::GccPhatLocalizer(const LocalizationConfig& config,
 std::vector<double> GccPhatLocalizer::steered_response(std::span<const InterauralBin> bins,
                                                        int* used) const {
   std::vector<double> score(azimuths_.size(), 0.0);
+  std::vector<double> ipd(azimuths_.size());  // the model at one bin's frequency
   int n = 0;
   for (const InterauralBin& bin : bins) {
     const double f = bin.frequency_hz;
@@ -180,9 +183,8 @@ std::vector<double> GccPhatLocalizer::steered_response(std::span<const Interaura
     if (!(std::abs(bin.cross) > 0.0)) continue;
     // The phase transform keeps only the phase: Re(C/|C| e^{-j ipd}) = cos(arg C - ipd).
     const double phase = std::arg(bin.cross);
-    for (std::size_t i = 0; i < azimuths_.size(); ++i) {
-      score[i] += std::cos(phase - model_->ipd_rad(azimuths_[i], f));
-    }
+    model_->at_frequency(f, azimuths_, ipd, {});
+    for (std::size_t i = 0; i < azimuths_.size(); ++i) score[i] += std::cos(phase - ipd[i]);
     ++n;
   }
   if (n > 0) {

@@ -24,7 +24,8 @@ class InterauralModel {
   virtual double iid_db(double azimuth_deg, double frequency_hz) const = 0;
   virtual std::string describe() const = 0;
   // Both at one frequency for each of `azimuths_deg` (a localizer's grid, once per bin): the
-  // values of the calls above; a table interpolates the frequency once for all azimuths.
+  // values of the calls above; a table interpolates the frequency once for all azimuths. An
+  // empty `iid_db` asks for the IPD alone.
   virtual void at_frequency(double frequency_hz, std::span<const double> azimuths_deg,
                             std::span<double> ipd_rad, std::span<double> iid_db) const;
 };
