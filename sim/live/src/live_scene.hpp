@@ -42,7 +42,7 @@ inline Scene load_live_scene(const InputUri& uri) {
   }
 }
 
-// Scene time on the injected clock (see live_sources.hpp).
+// Scene time on the injected clock (see live_audio_source.hpp).
 class SceneClock {
  public:
   SceneClock(clock::Clock& clock, std::optional<Nanos> start_ns, Pace pace)

@@ -12,14 +12,8 @@
 namespace sigtrack::sim {
 namespace {
 
-using clock::Nanos;
-using details::body_motion;
-using details::load_live_scene;
-using details::loop_name;
-using details::SceneClock;
-using sources::InputUri;
-using sources::Pace;
-using sources::SourceError;
+// live_scene.hpp: the scene, its clock, the body's motion, and the names they use.
+using namespace details;
 
 // Frame k of a camera is at scene time k / fps, for k / fps < duration (frame_times_s).
 class FrameClock {
