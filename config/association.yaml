@@ -26,10 +26,11 @@ association:
   stream_formation:
     sound_max_azimuth_diff_deg: 10   # "within the range of +-10 degree and with common F0"
     sound_refine_window_deg: 5       # ours: peak interpolated with the best's 5-degree grid neighbours
-    sound_drop_motor_noise: true     # ours: sound events heard while the motor ran are dropped and
-                                     # counted: with two ears much of what sig-sound hears then is
-                                     # the motor itself (types.hpp has the figures; the library's
-                                     # default keeps them: false for a sensor that hears well then)
+    sound_motor_noise: drop          # ours: sound heard while the motor ran: keep | join | drop
+                                     # (join: it may continue a confirmed stream, never start one).
+                                     # With two ears much of it is the motor itself (types.hpp has
+                                     # the figures); the library keeps it, for a sensor that hears
+                                     # as well then (e.g. sig-sound's 4-channel cancellation: join)
     harmonic_tolerance: 0.06         # the audition's harmonicity tolerance (DESIGN.md)
     max_harmonic_number: 4           # ours: F0s related as n:1 for n <= 4 count as "common F0"
     face_max_distance_m: 0.40        # same face ID within 40 cm ("human motion ... less than 4 m/sec")

@@ -133,11 +133,12 @@ int run_batch(node::NodeContext& ctx, const Options& o, association::Association
   const auto st = engine.stats();
   ctx.log().info(
       "end of input: {} records, {} observations ({} too late, {} with the body yaw flagged, {} "
-      "sound events heard while the motor ran dropped), {} streams started, {} associations made "
+      "sound events heard while the motor ran dropped, {} more that no confirmed stream took), "
+      "{} streams started, {} associations made "
       "({} merges, {} dissolved), {} snapshots to {} in {:.2f} s ({:.0f} records/s)",
       records, st.intake.released, st.intake.too_late, st.intake.yaw_flagged, st.intake.motor_noise,
-      st.formation.streams_started, st.association.associations_made, st.association.merges,
-      st.association.dissolved, st.snapshots, o.snapshots_out, wall_s,
+      st.formation.not_joined, st.formation.streams_started, st.association.associations_made,
+      st.association.merges, st.association.dissolved, st.snapshots, o.snapshots_out, wall_s,
       wall_s > 0 ? static_cast<double>(records) / wall_s : 0.0);
   return 0;
 }

@@ -31,7 +31,18 @@ AssociationSettings load_association_settings(const config::Section& a) {
         "sound_max_azimuth_diff_deg", f.sound_max_azimuth_diff_deg, 0.0, 180.0);
     in.sound_refine_window_deg =
         sf->get_in_range<double>("sound_refine_window_deg", in.sound_refine_window_deg, 0.0, 180.0);
-    in.sound_drop_motor_noise = sf->get<bool>("sound_drop_motor_noise", in.sound_drop_motor_noise);
+    using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
+    if (sf->has("sound_drop_motor_noise"))
+      throw sf->error("sound_drop_motor_noise",
+                      "renamed: sound_motor_noise: drop (was true), keep (was false) or join");
+    const char* const current = in.sound_motor_noise == MotorNoiseSound::kDrop   ? "drop"
+                                : in.sound_motor_noise == MotorNoiseSound::kJoin ? "join"
+                                                                                 : "keep";
+    const std::string motor_noise =
+        sf->get_choice("sound_motor_noise", current, {"keep", "join", "drop"});
+    in.sound_motor_noise = motor_noise == "drop"   ? MotorNoiseSound::kDrop
+                           : motor_noise == "join" ? MotorNoiseSound::kJoin
+                                                   : MotorNoiseSound::kKeep;
     f.harmonic_tolerance =
         sf->get_in_range<double>("harmonic_tolerance", f.harmonic_tolerance, 0.0, 0.5);
     f.max_harmonic_number =

@@ -135,6 +135,8 @@ void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
     const Stream& s = *streams_[k];
     if (s.ended() || s.modality() != obs[0].modality) continue;
     for (std::size_t i = 0; i < n; ++i) {
+      // Heard while the motor ran: only a confirmed stream, a person's, may take it.
+      if (obs[i].joins_only && !s.confirmed()) continue;
       double c = mismatch(s, obs[i]);
       // "If there are multiple candidates, the most reliable one is selected" (paper 1 §4.3): a
       // stream's reliability grows with its age up to reliability_age_ms; without this, two
@@ -176,6 +178,10 @@ void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
         ++stats_.absorbed;
         continue;
       }
+    }
+    if (obs[i].joins_only) {
+      ++stats_.not_joined;
+      continue;
     }
     streams_.push_back(std::make_unique<Stream>(next_key(), next_id(), obs[i], formation_));
     ++stats_.streams_started;

@@ -79,11 +79,13 @@ bool EventIntake::add(Observation o) {
 }
 
 bool EventIntake::add(const v1::SoundEvent& e) {
-  if (settings_.sound_drop_motor_noise && e.motor_noise()) {
+  using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
+  if (settings_.sound_motor_noise == MotorNoiseSound::kDrop && e.motor_noise()) {
     ++stats_.motor_noise;
     return false;
   }
   Observation o;
+  o.joins_only = settings_.sound_motor_noise == MotorNoiseSound::kJoin && e.motor_noise();
   o.modality = Modality::kSound;
   o.time_ns = e.header().capture_time_ns();
   o.frame_index = e.group_id();

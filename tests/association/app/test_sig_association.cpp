@@ -43,10 +43,9 @@ TEST(SigAssociation, BatchModeOnARenderedScene) {
   // The library's settings, as test_association_replay has them: the simulator's event level
   // hears as well while the body turns as at rest, so its events then are kept (the shipped
   // file drops them for sig-sound's two ears; the log line counts them).
-  const auto o =
-      run(dir.path(), "batch",
-          {"--input", (render.dir / "events.siglog").string(), "--snapshots-out", out.string(),
-           "--association.stream_formation.sound_drop_motor_noise", "false"});
+  const auto o = run(dir.path(), "batch",
+                     {"--input", (render.dir / "events.siglog").string(), "--snapshots-out",
+                      out.string(), "--association.stream_formation.sound_motor_noise", "keep"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_THAT(o.err, HasSubstr("end of input"));
   EXPECT_THAT(o.err, HasSubstr(" 0 sound events heard while the motor ran dropped"));

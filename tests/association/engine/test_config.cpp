@@ -46,9 +46,10 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.intake.motor.max_extrapolation_ms, d.intake.motor.max_extrapolation_ms);
   EXPECT_EQ(s.intake.sound_refine_window_deg, d.intake.sound_refine_window_deg);
   // One deliberate difference: the library keeps sound events heard while the motor ran, the
-  // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_drop_motor_noise).
-  EXPECT_FALSE(d.intake.sound_drop_motor_noise);
-  EXPECT_TRUE(s.intake.sound_drop_motor_noise);
+  // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_motor_noise).
+  using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
+  EXPECT_EQ(d.intake.sound_motor_noise, MotorNoiseSound::kKeep);
+  EXPECT_EQ(s.intake.sound_motor_noise, MotorNoiseSound::kDrop);
 }
 
 TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {

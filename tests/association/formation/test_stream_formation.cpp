@@ -247,6 +247,32 @@ TEST(Confirmation, StreamsNeedTheirTypesEventCount) {
   EXPECT_TRUE(f.stream(0).confirmed());
 }
 
+// Sound heard while the motor ran (sound_motor_noise: join): it continues a confirmed stream it
+// matches, and starts none — neither alone nor beside a tentative stream it would confirm.
+TEST(SoundFormation, HeardWhileTurningItOnlyContinuesAConfirmedStream) {
+  const auto turning = [](double t_s, double az) {
+    Observation o = sound(t_s, az);
+    o.joins_only = true;
+    return o;
+  };
+  Fixture f;
+  for (int k = 0; k < f.settings.sound_confirm_events; ++k) f.connect(sound(0.03 * k, 0.0));
+  ASSERT_TRUE(f.stream(0).confirmed());
+  const auto before = f.stream(0).events();
+  f.connect(turning(0.20, 3.0));  // beside the person's stream: taken
+  EXPECT_EQ(f.stream(0).events(), before + 1);
+  f.connect(turning(0.23, 40.0));  // nothing there: no stream starts
+  EXPECT_EQ(f.formation.streams().size(), 1U);
+  EXPECT_EQ(f.formation.stats().not_joined, 1U);
+  f.connect(sound(0.26, -40.0));  // at rest: a new (tentative) stream
+  ASSERT_EQ(f.formation.streams().size(), 2U);
+  ASSERT_FALSE(f.stream(1).confirmed());
+  for (int k = 0; k < 8; ++k) f.connect(turning(0.29 + 0.03 * k, -40.0));
+  EXPECT_EQ(f.stream(1).events(), 1U);  // the tentative stream took none of them
+  EXPECT_FALSE(f.stream(1).confirmed());
+  EXPECT_EQ(f.formation.stats().not_joined, 9U);
+}
+
 // Synchronisation: a stream without an event in a slot is interpolated on its regression line.
 TEST(StreamPosition, FollowsTheRegressionLineAndHoldsAfterTheBound) {
   FormationSettings s;

@@ -146,7 +146,8 @@ TEST(SoundDirection, InterpolatesTheGridPeak) {
 }
 
 // A sound event sig-sound heard while the motor ran (motor_noise): dropped and counted when the
-// settings say so (config/association.yaml does, for two ears), kept by default.
+// settings say so, kept by default, kept but marked as one that may not start a stream with join
+// (config/association.yaml, for two ears; the formation's part is in test_stream_formation).
 TEST(EventIntake, SoundHeardWhileTheMotorRanIsDroppedOnlyWhenAsked) {
   v1::SoundEvent e;
   e.mutable_header()->set_capture_time_ns(ms(300));
@@ -155,10 +156,12 @@ TEST(EventIntake, SoundHeardWhileTheMotorRanIsDroppedOnlyWhenAsked) {
   c->set_azimuth_deg(20.0);
   c->set_belief(0.9);
   e.set_motor_noise(true);
-  for (const bool drop : {false, true}) {
+  using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
+  for (const auto mode : {MotorNoiseSound::kKeep, MotorNoiseSound::kJoin, MotorNoiseSound::kDrop}) {
+    const bool drop = mode == MotorNoiseSound::kDrop;
     IntakeSettings settings;
-    EXPECT_FALSE(settings.sound_drop_motor_noise);  // the library's default keeps them
-    settings.sound_drop_motor_noise = drop;
+    EXPECT_EQ(settings.sound_motor_noise, MotorNoiseSound::kKeep);  // the library's default
+    settings.sound_motor_noise = mode;
     EventIntake in(settings);
     in.add_motor_state(0, 0.0);
     in.add_motor_state(ms(1000), 0.0);
@@ -168,6 +171,14 @@ TEST(EventIntake, SoundHeardWhileTheMotorRanIsDroppedOnlyWhenAsked) {
     EXPECT_TRUE(in.add(quiet));  // heard at rest: always taken
     EXPECT_EQ(in.stats().motor_noise, drop ? 1U : 0U);
     EXPECT_EQ(in.stats().accepted, drop ? 1U : 2U);
+    std::vector<Observation> out;
+    in.release_until(ms(2000), out);
+    ASSERT_EQ(out.size(), drop ? 1U : 2U);
+    // Equal capture times keep their arrival order: the motor's first, then the quiet one.
+    if (!drop) {
+      EXPECT_EQ(out.front().joins_only, mode == MotorNoiseSound::kJoin);
+    }
+    EXPECT_FALSE(out.back().joins_only);
   }
 }
 

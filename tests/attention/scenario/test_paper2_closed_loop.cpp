@@ -72,8 +72,8 @@ Run run_closed_loop() {
       association::load_association_settings(assoc_doc.root().section("association"));
   // The simulator's event level hears a talker as well while the body turns as at rest: its
   // sound events then are kept, as the library's default and the replay tests have it (the
-  // shipped file drops them for sig-sound's two ears; types.hpp, sound_drop_motor_noise).
-  assoc_settings.intake.sound_drop_motor_noise = false;
+  // shipped file drops them for sig-sound's two ears; types.hpp, sound_motor_noise).
+  assoc_settings.intake.sound_motor_noise = association::IntakeSettings::MotorNoiseSound::kKeep;
   association::AssociationEngine engine(assoc_settings);
   const auto att_doc =
       config::ConfigDocument::from_file(source_dir() / "config" / "attention.yaml");

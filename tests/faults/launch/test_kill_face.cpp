@@ -80,7 +80,7 @@ nodes:
   // The restart waits 1.5 s, so that face is down for ~2.5 s (restart + model loading): the
   // window in which association must go on with sound alone is then long enough to hold sound
   // heard at rest. In closed loop the head often turns in it, and the shipped config drops sound
-  // heard while turning (stream_formation.sound_drop_motor_noise); a 0.7 s window was at times
+  // heard while turning (stream_formation.sound_motor_noise: drop); a 0.7 s window was at times
   // all turning (CI, 2026-12-13: 36 sound events, 23 of them while turning, none taken).
   ::setenv("SIGTRACK_CONFIG_DIR", (source_dir() / "config").c_str(), 1);
 

@@ -60,6 +60,7 @@ struct Observation {
   std::vector<Label> labels;       // face, speaker: n-best, best first
   double body_yaw_deg = 0.0;       // body yaw used for the conversion
   bool yaw_flagged = false;        // no motor state within the bound: last known yaw used
+  bool joins_only = false;         // sound heard while the motor ran: may not start a stream
 
   bool located() const { return !std::isnan(body_azimuth_deg); }
   bool has_distance() const { return !std::isnan(distance_m); }
@@ -84,18 +85,25 @@ struct IntakeSettings {
   // Sound events give n-best directions on a 5° grid: the direction is interpolated between the
   // best candidate and its neighbours at most this far away (ours: one grid step; 0: off).
   double sound_refine_window_deg = 5.0;
-  // Sound events the sensor heard while the motor ran (SoundEvent.motor_noise) are dropped and
-  // counted (ours; "listen when still"): however sig-sound suppresses the motor's noise with two
-  // ears, much of what it hears then is the motor at its own apparent direction. Measured on
+  // What becomes of a sound event the sensor heard while the motor ran (SoundEvent.motor_noise;
+  // ours, "listen when still"): kept as any other, dropped and counted, or taken only by a
+  // confirmed sound stream it matches, never starting one (join). With two ears much of what
+  // sig-sound hears while turning is the motor at its own apparent direction. Measured on
   // closed-loop recordings of the four bundled scenes (paper 2, Fig. 5, crossing, four in turn),
   // sig-sound re-run on the recorded turns: 40-75 % of those events lay more than 10 deg off every
   // talker (14-28 % at rest); re-associated without them, MOTA 0.09 / 0.13 / 0.30 / 0.30 ->
-  // 0.11 / 0.42 / 0.47 / 0.35; live, one closed-loop run each, 0.04 / 0.08 / 0.05 / 0.18 ->
-  // 0.13 / -0.08 / 0.20 / 0.38. The library keeps them (false): for a sensor whose events while
-  // turning are as good as at rest, like the simulator's event level, dropping them loses the
-  // talkers during every turn (the replay scenes' MOTA 0.91 / 0.98 / 1.00 / 0.92 -> 0.80 / 0.78 /
-  // 1.00 / 0.82). config/association.yaml, for sig-sound's two ears, drops them.
-  bool sound_drop_motor_noise = false;
+  // 0.11 / 0.42 / 0.47 / 0.35. Dropping them loses every talker during every turn, and with it the
+  // turn that tells a sound's front from its back: the replay scenes (sim event level, which
+  // hears as well while turning) keep / join / drop 0.914 / 0.823 / 0.802 (paper 2), 0.983 /
+  // 0.983 / 0.780 (Fig. 5), 0.995 all (crossing), 0.917 / 0.929 / 0.817 (four in turn). On the
+  // closed-loop recordings of 2026-12-14 (made with drop), re-associated offline: keep / join /
+  // drop 0.047 / 0.112 / 0.081, 0.029 / 0.143 / 0.264, 0.272 / 0.258 / 0.235, 0.220 / 0.340 /
+  // 0.375: join keeps the confirmed false streams alive through a turn too (Fig. 5: 760 more
+  // false-positive frames than drop). Letting only streams seen by a camera take them was drop's
+  // figures on both. The library keeps them; config/association.yaml, for sig-sound's two ears,
+  // drops them; join suits a sensor whose turning noise is mostly cancelled (4 channels).
+  enum class MotorNoiseSound { kKeep, kJoin, kDrop };
+  MotorNoiseSound sound_motor_noise = MotorNoiseSound::kKeep;
 };
 
 struct FormationSettings {

@@ -29,7 +29,8 @@ struct FormationStats {
   std::uint64_t observations = 0;  // connected or started a stream
   std::uint64_t connected = 0;
   std::uint64_t streams_started = 0;
-  std::uint64_t absorbed = 0;  // sound groups of a frame beside their stream's event (by place)
+  std::uint64_t absorbed = 0;    // sound groups of a frame beside their stream's event (by place)
+  std::uint64_t not_joined = 0;  // heard while the motor ran, no confirmed stream took it
   std::uint64_t streams_ended = 0;
 };
 
