@@ -122,6 +122,8 @@ int run(node::NodeContext& ctx, const Options& o) {
   if (!batch) {
     rt = &ctx.runtime();
     rt->install_signal_handlers();
+    // A read held for --start-time-ns gives up when the node is told to stop.
+    so.stop_requested = [rt] { return rt->stop_requested(); };
   }
   clock::Clock& clk = rt != nullptr ? rt->clock() : static_cast<clock::Clock&>(steady);
   auto source = sources::open_audio_source(uri, so, clk);

@@ -126,7 +126,7 @@ int run_node(node::NodeContext& ctx, const Options& o) {
   const auto settings = read_source_settings(params);
   const std::string input = o.input.empty() ? settings.input : o.input;
   const bool batch = !o.events_out.empty();
-  const auto so = source_options(settings, o, batch);
+  auto so = source_options(settings, o, batch);
   ctx.check_params();
   if (input.empty()) {
     ctx.log().error(
@@ -144,6 +144,8 @@ int run_node(node::NodeContext& ctx, const Options& o) {
   if (!batch) {
     rt = &ctx.runtime();
     rt->install_signal_handlers();
+    // A read held for --start-time-ns gives up when the node is told to stop.
+    so.stop_requested = [rt] { return rt->stop_requested(); };
   }
   clock::Clock& clk = rt != nullptr ? rt->clock() : static_cast<clock::Clock&>(steady);
   auto source = sources::open_stereo_source(uri, so, clk);

@@ -304,6 +304,8 @@ int run_tracker(node::NodeContext& ctx, const Options& o, const vision::VisionCo
   if (!batch) {
     rt = &ctx.runtime();
     rt->install_signal_handlers();
+    // A read held for --start-time-ns gives up when the node is told to stop.
+    so.stop_requested = [rt] { return rt->stop_requested(); };
   }
   clock::Clock& clk = rt != nullptr ? rt->clock() : static_cast<clock::Clock&>(steady);
   std::unique_ptr<eventlog::EventLogWriter> writer;

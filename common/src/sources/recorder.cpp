@@ -97,7 +97,7 @@ class HeldAudioSource final : public AudioSource {
       : inner_(std::move(inner)), hold_(hold) {}
   AudioFormat format() const override { return inner_->format(); }
   std::optional<AudioBlock> read(std::size_t frames) override {
-    hold_.before_read();
+    if (!hold_.before_read()) return std::nullopt;
     return inner_->read(frames);
   }
   std::string describe() const override { return inner_->describe(); }

@@ -159,7 +159,7 @@ class HeldFrameSource final : public Source {
   HeldFrameSource(std::unique_ptr<Source> inner, StartHold hold)
       : inner_(std::move(inner)), hold_(hold) {}
   auto read() -> decltype(std::declval<Source&>().read()) override {
-    hold_.before_read();
+    if (!hold_.before_read()) return std::nullopt;
     return inner_->read();
   }
   double fps() const override { return inner_->fps(); }

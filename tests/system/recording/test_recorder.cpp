@@ -11,9 +11,9 @@
 
 #include "sigtrack/clock/clock.hpp"
 #include "sigtrack/sources/audio_source.hpp"
-#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/sources/recording_time.hpp"
 #include "sigtrack/sources/stereo_source.hpp"
+#include "sigtrack/sources/video_recorder.hpp"
 #include "sigtrack/sources/video_source.hpp"
 #include "temp_dir.hpp"
 
@@ -269,6 +269,64 @@ TEST(Recorder, APacedRecordingIsHeldUntilItsStartTime) {
   o.start_time_ns = clk.now_ns() + kMaxStartHoldNs + 1;
   EXPECT_THROW(wrap_node_source(open_audio_source(uri, o, clk), uri, o, clk, {}, "sound"),
                SourceError);
+}
+
+// A node told to stop while its source waits for --start-time-ns stops then, not at the start:
+// the held read polls the node's stop flag and ends the stream (audio and video alike).
+TEST(Recorder, AHeldReadEndsTheStreamWhenTheNodeIsToldToStop) {
+  sigtrack::testing::TempDir dir("recorder");
+  RecorderFiles audio_files, video_files;
+  {
+    auto a = record_audio_source(std::make_unique<FakeAudio>(2, 3, 480, -1, 0),
+                                 {dir.path(), "sound"}, &audio_files);
+    while (a->read(480)) {
+    }
+    auto v =
+        record_video_source(std::make_unique<FakeVideo>(4), {dir.path(), "face"}, &video_files);
+    while (v->read()) {
+    }
+  }
+  constexpr clock::Nanos kNow = 1'000'000'000, kReplayStart = kNow + 600 * clock::kNanosPerSecond;
+  constexpr int kPollsBeforeStop = 3;
+  {
+    clock::ManualClock clk(kNow);
+    int polls = 0;
+    AudioSourceOptions o;
+    o.pace = Pace::kRealtime;
+    o.start_time_ns = kReplayStart;
+    o.stop_requested = [&polls] { return ++polls > kPollsBeforeStop; };
+    const auto uri = parse_input_uri("file:" + audio_files.media.string());
+    auto held = wrap_node_source(open_audio_source(uri, o, clk), uri, o, clk, {}, "sound");
+    EXPECT_FALSE(held->read(480));  // end of stream, not the first block
+    EXPECT_EQ(polls, kPollsBeforeStop + 1);
+    EXPECT_LT(clk.now_ns(), kReplayStart);  // it slept a few polls, not until the start
+  }
+  {
+    clock::ManualClock clk(kNow);
+    int polls = 0;
+    VideoSourceOptions o;
+    o.pace = Pace::kRealtime;
+    o.start_time_ns = kReplayStart;
+    o.stop_requested = [&polls] { return ++polls > kPollsBeforeStop; };
+    const auto uri = parse_input_uri("file:" + video_files.media.string());
+    auto held = wrap_node_source(open_video_source(uri, o, clk), uri, o, clk, {}, "face");
+    EXPECT_FALSE(held->read());
+    EXPECT_LT(clk.now_ns(), kReplayStart);
+  }
+  {
+    // Not told to stop: it waits for the start and gives the first block then.
+    clock::ManualClock clk(kNow);
+    AudioSourceOptions o;
+    o.pace = Pace::kRealtime;
+    o.start_time_ns = kReplayStart;
+    o.stop_requested = [] { return false; };
+    const auto uri = parse_input_uri("file:" + audio_files.media.string());
+    auto held = wrap_node_source(open_audio_source(uri, o, clk), uri, o, clk, {}, "sound");
+    const auto first = held->read(480);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->capture_time_ns, kReplayStart);
+    EXPECT_GE(clk.now_ns(), kReplayStart);
+  }
 }
 
 }  // namespace

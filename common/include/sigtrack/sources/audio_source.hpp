@@ -86,6 +86,9 @@ struct AudioSourceOptions {
   std::optional<int> expect_channels;
   // Capture time of the first frame; overrides the sidecar. Recordings only.
   std::optional<clock::Nanos> start_time_ns;
+  // Polled while a read waits for start_time_ns (up to kMaxStartHoldNs, recorder.hpp): when it
+  // says stop (a node told to shut down), that read returns end of stream at once. Null: wait.
+  std::function<bool()> stop_requested;
   // Live capture (alsa:) only.
   CaptureOptions capture;
   std::shared_ptr<CaptureCounters> counters;  // may be null

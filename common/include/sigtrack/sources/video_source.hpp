@@ -35,6 +35,9 @@ struct VideoSourceOptions {
   std::optional<double> fps;
   // Capture time of the first frame; overrides the sidecar. Recordings only.
   std::optional<clock::Nanos> start_time_ns;
+  // Polled while a read waits for start_time_ns (up to kMaxStartHoldNs, recorder.hpp): when it
+  // says stop (a node told to shut down), that read returns end of stream at once. Null: wait.
+  std::function<bool()> stop_requested;
   // Video files: take capture times from the container's presentation times
   // (CAP_PROP_POS_MSEC) instead of index / fps, for variable-frame-rate recordings.
   bool use_container_timestamps = false;

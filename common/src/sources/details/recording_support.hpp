@@ -2,8 +2,10 @@
 // What the audio and the video recorders (recorder.cpp, video_recorder.cpp) share: the file
 // names, the .time.yaml sidecar written as it goes, the start hold and the node-source wrapper.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -58,10 +60,14 @@ class SidecarWriter {
   clock::Nanos start_ns_ = 0;
 };
 
-// Sleeps until `start_ns` on the clock, once, before the first read.
+// Sleeps until `start_ns` on the clock, once, before the first read; with a stop predicate, in
+// slices of at most kStopPollNs, giving up when it says stop.
 class StartHold {
  public:
-  StartHold(clock::Clock& clock, clock::Nanos start_ns) : clock_(&clock), start_ns_(start_ns) {
+  static constexpr clock::Nanos kStopPollNs = 50 * clock::kNanosPerMilli;
+
+  StartHold(clock::Clock& clock, clock::Nanos start_ns, std::function<bool()> stop = {})
+      : clock_(&clock), start_ns_(start_ns), stop_(std::move(stop)) {
     const auto ahead = start_ns - clock.now_ns();
     if (ahead > kMaxStartHoldNs) {
       throw SourceError("--start-time-ns " + std::to_string(start_ns) + " is " +
@@ -70,15 +76,26 @@ class StartHold {
                         "\"Time\"), not the wall clock");
     }
   }
-  void before_read() {
-    if (done_) return;
+  // False: told to stop before the start (the read should end the stream).
+  bool before_read() {
+    if (done_) return true;
+    if (!stop_) {
+      clock_->sleep_until_ns(start_ns_);
+      done_ = true;
+      return true;
+    }
+    for (clock::Nanos now = clock_->now_ns(); now < start_ns_; now = clock_->now_ns()) {
+      if (stop_()) return false;
+      clock_->sleep_until_ns(std::min(start_ns_, now + kStopPollNs));
+    }
     done_ = true;
-    clock_->sleep_until_ns(start_ns_);
+    return true;
   }
 
  private:
   clock::Clock* clock_;
   clock::Nanos start_ns_;
+  std::function<bool()> stop_;
   bool done_ = false;
 };
 
@@ -88,7 +105,8 @@ std::unique_ptr<Source> wrap(std::unique_ptr<Source> source, const InputUri& uri
                              const fs::path& record_dir, const std::string& name, Record record) {
   // The hold sits inside the recorder: the recording starts with the first sample read.
   if (holds_until_start(uri, options.pace, options.start_time_ns)) {
-    source = std::make_unique<Held>(std::move(source), StartHold(clock, *options.start_time_ns));
+    source = std::make_unique<Held>(
+        std::move(source), StartHold(clock, *options.start_time_ns, options.stop_requested));
   }
   if (!record_dir.empty()) {
     RecorderOptions ro;
