@@ -234,11 +234,12 @@ int run(node::NodeContext& ctx, const Options& o) {
   const auto& st = pipeline.stats();
   const double wall_s = static_cast<double>(steady.now_ns() - wall_start) / 1e9;
   ctx.log().info(
-      "end of input after {:.1f} s of audio: {} frames, {} harmonic groups ({} not voiced), {} "
+      "{} after {:.1f} s of audio: {} frames, {} harmonic groups ({} not voiced), {} "
       "sound events ({} of frames held back before the voicing gate), {} frames while the body "
       "turned; {:.0f}x real time",
-      audio_s, st.frames, st.groups, st.rejected_groups, st.events, st.held_back_events,
-      st.motor_frames, wall_s > 0 ? audio_s / wall_s : 0.0);
+      rt != nullptr && rt->stop_requested() ? "stopped" : "end of input", audio_s, st.frames,
+      st.groups, st.rejected_groups, st.events, st.held_back_events, st.motor_frames,
+      wall_s > 0 ? audio_s / wall_s : 0.0);
   if (writer) writer->close();
   if (rt != nullptr) rt->shutdown();
   return 0;
