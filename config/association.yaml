@@ -66,6 +66,10 @@ association:
       direction_sd_deg: 5          # ours: the papers' +-10 degree for sound as two sd
       walker_speed_sd_deg_s: 20    # ours: 0.7 m/s across the line of sight at 2 m
       decision_margin: 9           # ours: a likelihood ratio of e^4.5 (about 90:1)
+      # A voice back where it was: a new sound stream whose mirror (not its front reading) is
+      # where a stream of the same voice found behind ended within memory_ms starts behind
+      # (ours: a pause between turns of a conversation; 0: off).
+      memory_ms: 10000
 
   # Two streams are associated when close "for more than 50% of the 1 sec period".
   association_rules:

@@ -91,6 +91,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
           "walker_speed_sd_deg_s", f.front_back_walker_speed_sd_deg_s, 0.01, 1000.0);
       f.front_back_decision_margin =
           fb->get_in_range<double>("decision_margin", f.front_back_decision_margin, 0.0, 1e6);
+      f.front_back_memory_ms =
+          fb->get_in_range<double>("memory_ms", f.front_back_memory_ms, 0.0, 6e5);
     }
   }
   if (const auto ar = a.optional_section("association_rules")) {

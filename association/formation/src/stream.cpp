@@ -74,6 +74,7 @@ Stream::Stream(std::uint64_t key, std::uint64_t id, const Observation& first,
       modality_(first.modality),
       start_ns_(first.time_ns),
       last_event_ns_(first.time_ns) {
+  side_resolved_ = modality_ != Modality::kSound || !settings.resolve_front_back;
   add(first);
 }
 
@@ -247,8 +248,12 @@ void Stream::resolve_front_back() {
   if (!found) return;
   const bool ends_behind = alternative.pick.back() != 0;
   if (alternative.cost + settings_->front_back_decision_margin < current.cost &&
-      !(ends_behind && seen_in_front_))
+      !(ends_behind && seen_in_front_)) {
     adopt(alternative);
+    side_resolved_ = true;
+  } else if (current.cost + settings_->front_back_decision_margin < alternative.cost) {
+    side_resolved_ = true;
+  }
 }
 
 void Stream::adopt(const SideFit& fit) {
@@ -271,7 +276,13 @@ void Stream::adopt(const SideFit& fit) {
 
 void Stream::set_seen_in_front(bool seen) {
   seen_in_front_ = seen;
+  if (seen) side_resolved_ = true;
   if (seen && behind_ && settings_->resolve_front_back) move_to_side(false);
+}
+
+void Stream::start_behind() {
+  if (modality_ == Modality::kSound && settings_->resolve_front_back && !seen_in_front_ && !behind_)
+    move_to_side(true);
 }
 
 void Stream::move_to_side(bool behind) {

@@ -185,15 +185,45 @@ void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
     }
     streams_.push_back(std::make_unique<Stream>(next_key(), next_id(), obs[i], formation_));
     ++stats_.streams_started;
+    if (obs[i].modality == Modality::kSound && remembered_behind(obs[i])) {
+      streams_.back()->start_behind();
+      ++stats_.started_behind;
+    }
   }
 }
 
+bool StreamFormation::remembered_behind(const Observation& o) const {
+  if (!formation_.resolve_front_back || formation_.front_back_memory_ms <= 0.0 || !o.located() ||
+      o.f0_hz <= 0.0)
+    return false;
+  const double front = o.azimuth_deg;
+  const double mirror_body = (o.body_azimuth_deg >= 0.0 ? 180.0 : -180.0) - o.body_azimuth_deg;
+  const double back = wrap_azimuth_deg(o.body_yaw_deg + mirror_body);
+  const double gate = formation_.sound_max_azimuth_diff_deg;
+  // Near the side line the two readings are within the gate of each other: nothing to choose.
+  if (azimuth_distance_deg(front, back) <= 2.0 * gate) return false;
+  bool behind = false;
+  for (const auto& e : ended_behind_) {
+    if (ns_to_ms(o.time_ns - e.ended_ns) > formation_.front_back_memory_ms) continue;
+    if (std::abs(o.f0_hz / e.f0_hz - 1.0) > formation_.harmonic_tolerance) continue;
+    if (azimuth_distance_deg(front, e.azimuth_deg) <= gate) return false;  // in front as well
+    behind = behind || azimuth_distance_deg(back, e.azimuth_deg) <= gate;
+  }
+  return behind;
+}
+
 void StreamFormation::expire(Nanos now_ns, std::vector<std::uint64_t>& ended) {
+  std::erase_if(ended_behind_, [&](const EndedBehind& e) {
+    return ns_to_ms(now_ns - e.ended_ns) > formation_.front_back_memory_ms;
+  });
   for (auto& s : streams_) {
     if (s->ended() || accepts(*s, now_ns)) continue;
     s->end();
     ended.push_back(s->key());
     ++stats_.streams_ended;
+    if (s->modality() == Modality::kSound && s->side_resolved() && s->behind() &&
+        s->f0_hz() > 0.0 && formation_.front_back_memory_ms > 0.0)
+      ended_behind_.push_back({now_ns, s->position_at(s->last_event_ns()).azimuth_deg, s->f0_hz()});
   }
 }
 

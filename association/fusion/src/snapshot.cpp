@@ -51,6 +51,10 @@ void set_labels(v1::Stream& m, const std::vector<Label>& labels) {
 void fill_snapshot(const StreamFormation& formation, const Associator& associator, Nanos t_ns,
                    const AssociationSettings& settings, v1::StreamSnapshot& out) {
   const auto& fs = settings.formation;
+  // Unresolved means "a turn while it is heard would tell": not so when the sound heard while
+  // turning is dropped (sound_motor_noise: drop), so nobody is asked to turn for nothing.
+  const bool turn_tells =
+      settings.intake.sound_motor_noise != IntakeSettings::MotorNoiseSound::kDrop;
   for (const auto& sp : formation.streams()) {
     const Stream& s = *sp;
     if (!s.confirmed() && !settings.publish_tentative_streams) continue;
@@ -68,6 +72,7 @@ void fill_snapshot(const StreamFormation& formation, const Associator& associato
     m->set_joining_id(associator.joining_id_of(s));
     m->set_event_count(s.events());
     m->set_yaw_extrapolated(s.yaw_flagged());
+    m->set_front_back_unresolved(turn_tells && !s.side_resolved());
   }
   for (const auto& a : associator.associations()) {
     // A dissolved association whose id went on with its last member is not "ended" to a
@@ -83,6 +88,7 @@ void fill_snapshot(const StreamFormation& formation, const Associator& associato
     std::uint64_t events = 0;
     double f0 = 0.0;
     bool flagged = false;
+    bool unresolved = false;  // a sound member's side is not known yet
     v1::StreamState state = v1::STREAM_DORMANT;
     // Names from the members that have them (face, speaker), shares averaged.
     std::vector<Label> names;
@@ -95,6 +101,7 @@ void fill_snapshot(const StreamFormation& formation, const Associator& associato
       events += s->events();
       if (s->modality() == Modality::kSound) f0 = s->f0_hz();
       flagged = flagged || s->yaw_flagged();
+      unresolved = unresolved || !s->side_resolved();
       const auto st = stream_state(*s, t_ns, fs);
       if (st == v1::STREAM_ACTIVE) state = v1::STREAM_ACTIVE;
       if (st == v1::STREAM_KEEP_ALIVE && state != v1::STREAM_ACTIVE) state = v1::STREAM_KEEP_ALIVE;
@@ -119,6 +126,7 @@ void fill_snapshot(const StreamFormation& formation, const Associator& associato
     m->set_f0_hz(f0);
     m->set_event_count(events);
     m->set_yaw_extrapolated(flagged);
+    m->set_front_back_unresolved(turn_tells && unresolved);
   }
 }
 

@@ -60,6 +60,26 @@ TEST(FrontBack, AStillTalkerBehindIsFoundWhileTurning) {
   EXPECT_EQ(r.streams(), 1U);
   EXPECT_TRUE(r.first().behind());
   EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.0)).azimuth_deg, 150.0, 5.0);
+  EXPECT_TRUE(r.first().side_resolved());
+}
+
+// Whether the side is known (published as Stream.front_back_unresolved, which sig-attention's
+// active audition answers with a small turn): not before the turn, whichever side the talker is
+// on; after it, yes, in front as behind.
+TEST(FrontBack, TheSideIsResolvedOnlyByTheTurn) {
+  for (const double world : {150.0, 30.0}) {
+    TurningScene r;
+    for (int k = 0; 0.03 * k <= 3.0 + 1e-9; ++k) {
+      const double t = 0.03 * k;
+      r.formation.connect({heard(t, world, turn_40(t), k)});
+      // turn_40 starts at 1.0 s; 10° of it (front_back_min_yaw_span_deg) take 0.25 s.
+      if (t < 1.2) {
+        EXPECT_FALSE(r.first().side_resolved()) << world << " at " << t << " s";
+      }
+    }
+    EXPECT_TRUE(r.first().side_resolved()) << world;
+    EXPECT_EQ(r.first().behind(), world > 90.0);
+  }
 }
 
 // The same turn with the talker in front at 30°: it stays in front, at 30°.
@@ -128,6 +148,7 @@ TEST(FrontBack, WithoutATurnTheStreamStaysInFront) {
       3.0, [](double) { return 150.0; }, [](double) { return 0.0; });
   EXPECT_FALSE(r.first().behind());
   EXPECT_NEAR(r.first().position_at(testing::s_to_ns(3.0)).azimuth_deg, 30.0, 5.0);
+  EXPECT_FALSE(r.first().side_resolved());
 }
 
 // A walker in front, followed by the body (paper 2's Mr. A walking in: 100° to 30° at 20°/s while
@@ -145,7 +166,9 @@ TEST(FrontBack, AWalkerFollowedByTheBodyStaysInFront) {
 TEST(FrontBack, AStreamSeenInFrontIsNotMovedBehind) {
   TurningScene r;
   for (int k = 0; k < 5; ++k) r.formation.connect({heard(0.03 * k, 150.0, 0.0, k)});
+  EXPECT_FALSE(r.first().side_resolved());
   r.formation.streams().front()->set_seen_in_front(true);
+  EXPECT_TRUE(r.first().side_resolved());  // a camera sees it: in front
   r.play(
       3.0, [](double) { return 150.0; }, turn_40);
   EXPECT_FALSE(r.first().behind());
@@ -173,6 +196,42 @@ TEST(FrontBack, ADormantStreamDoesNotTakeAnotherTalkerByItsMirror) {
   EXPECT_EQ(r.streams(), 2U);  // hers is her own
 }
 
+// A voice back where it was (front_back_memory_ms): the talker behind at 150° found while the body
+// turned (0° -> 40°), silent for 1 s (the stream ends after its 500 ms keep-alive), speaks again
+// from there with the body still: the new stream is behind, at 150° (±5°), from its first events,
+// not at the front image 110° (40° + 70°) - though its side is still unresolved (no turn yet).
+// Another voice from there (F0 ×1.3), or the same voice after the memory, starts in front.
+TEST(FrontBack, AVoiceBackWhereItWasStartsBehind) {
+  struct Case {
+    double f0_hz;
+    double pause_s;
+    bool behind;
+  };
+  for (const Case c : {Case{150.0, 1.0, true}, Case{195.0, 1.0, false}, Case{150.0, 11.0, false}}) {
+    TurningScene r;
+    r.play(
+        3.0, [](double) { return 150.0; }, turn_40);
+    ASSERT_TRUE(r.first().behind());
+    const double t0 = 3.0 + c.pause_s;
+    std::vector<std::uint64_t> ended;
+    r.formation.expire(testing::s_to_ns(3.6), ended);  // ended after its 500 ms keep-alive
+    ASSERT_EQ(ended.size(), 1U);
+    r.formation.expire(testing::s_to_ns(t0 - 0.1), ended);  // the ticks of the pause
+    for (int k = 0; k < 8; ++k) {
+      Observation o = heard(t0 + 0.03 * k, 150.0, 40.0, k);
+      o.f0_hz = c.f0_hz;
+      r.formation.connect({o});
+    }
+    const Stream& again = *r.formation.streams().back();
+    ASSERT_NE(&again, &r.first()) << "a new stream";
+    EXPECT_EQ(again.behind(), c.behind) << c.f0_hz << " Hz after " << c.pause_s << " s";
+    EXPECT_NEAR(again.position_at(testing::s_to_ns(t0 + 0.21)).azimuth_deg,
+                c.behind ? 150.0 : 110.0, 5.0);
+    EXPECT_FALSE(again.side_resolved());
+    EXPECT_EQ(r.formation.stats().started_behind, c.behind ? 1U : 0U);
+  }
+}
+
 // Off in config: the stream follows the front reading, the mirror moving with the turn (at the
 // end yaw 40° + heard 70° = 110°, not the talker's 150°).
 TEST(FrontBack, CanBeTurnedOff) {
@@ -185,6 +244,8 @@ TEST(FrontBack, CanBeTurnedOff) {
   ASSERT_FALSE(off.streams().empty());
   EXPECT_FALSE(off.streams().front()->behind());
   EXPECT_NEAR(off.streams().front()->position_at(testing::s_to_ns(3.0)).azimuth_deg, 110.0, 5.0);
+  // Nothing will tell the sides apart: no turn is asked for.
+  EXPECT_TRUE(off.streams().front()->side_resolved());
 }
 
 }  // namespace

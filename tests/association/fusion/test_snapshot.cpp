@@ -49,6 +49,38 @@ TEST(Snapshot, OnePerSyncTickWithEveryStreamsFields) {
   EXPECT_EQ(s.too_late_events(), 0U);
 }
 
+// front_back_unresolved: a sound heard by a still body could be at its mirror behind the ears;
+// once a face is associated with it, a camera sees it in front.
+TEST(Snapshot, ASoundStreamSaysWhetherItsSideIsKnown) {
+  Driver d;
+  d.every(0.0, 3.0, 0.03, [](double t) { return sound(t, 20.0); });
+  d.every(1.5, 3.0, 0.15, [](double t) { return face(t, 21.0, 1.5, "mr_a"); });
+  d.process_until(1.45);
+  auto sounds = of_kind(d.last(), v1::STREAM_SOUND);
+  ASSERT_EQ(sounds.size(), 1U);
+  EXPECT_TRUE(sounds[0].front_back_unresolved());
+  d.process_until(2.95);  // associated (> 50 % of 1 s) by now
+  sounds = of_kind(d.last(), v1::STREAM_SOUND);
+  ASSERT_EQ(sounds.size(), 1U);
+  EXPECT_NE(sounds[0].association_id(), 0U);
+  EXPECT_FALSE(sounds[0].front_back_unresolved());
+  for (const auto& f : of_kind(d.last(), v1::STREAM_FACE)) EXPECT_FALSE(f.front_back_unresolved());
+  for (const auto& a : of_kind(d.last(), v1::STREAM_ASSOCIATION))
+    EXPECT_FALSE(a.front_back_unresolved());
+}
+
+// With the sound heard while turning dropped, a turn would tell nothing: never asked for.
+TEST(Snapshot, NoSideIsAskedForWhenTheSoundWhileTurningIsDropped) {
+  AssociationSettings settings;
+  settings.intake.sound_motor_noise = IntakeSettings::MotorNoiseSound::kDrop;
+  Driver d(settings);
+  d.every(0.0, 1.5, 0.03, [](double t) { return sound(t, 20.0); });
+  d.process_until(1.45);
+  const auto sounds = of_kind(d.last(), v1::STREAM_SOUND);
+  ASSERT_EQ(sounds.size(), 1U);
+  EXPECT_FALSE(sounds[0].front_back_unresolved());
+}
+
 TEST(Snapshot, TentativeStreamsAreCountedNotListed) {
   Driver d;
   d.add(sound(0.5, -50.0, 250.0));  // a lone false alarm

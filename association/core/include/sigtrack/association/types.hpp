@@ -188,6 +188,14 @@ struct FormationSettings {
   double front_back_direction_sd_deg = 5.0;        // ours: the papers' ±10° for sound as 2 sd
   double front_back_walker_speed_sd_deg_s = 20.0;  // ours: 0.7 m/s across at 2 m
   double front_back_decision_margin = 9.0;         // ours: a likelihood ratio of e^4.5 (~90:1)
+  // A voice back where it was (ours): a new sound stream starts behind when its mirror, not its
+  // front reading, is within the sound gate (sound_max_azimuth_diff_deg) of where a sound stream
+  // of the same voice (F0 1:1 within harmonic_tolerance) found behind ended in the last
+  // front_back_memory_ms. A talker who pauses and speaks again from about the same place
+  // behind the robot is then heard there from the first event, not at the front image until the
+  // next turn; the stream stays front_back_unresolved, and the front-back test may still move
+  // it (0: off).
+  double front_back_memory_ms = 10000.0;  // ours: a pause between turns of a conversation
 };
 
 struct AssociationRules {

@@ -72,6 +72,13 @@ class Stream {
   // so a camera sees its source: it stays in front (the front-back test moves it back there).
   void set_seen_in_front(bool seen);
   bool seen_in_front() const { return seen_in_front_; }
+  // A prior from memory (FormationSettings::front_back_memory_ms): the stream's events so far are
+  // put behind, where a stream of the same voice was found; the front-back test may move them.
+  void start_behind();
+  // Whether the stream's side is known: the front-back test has had its turn
+  // (front_back_min_yaw_span_deg) and found one track cheaper than the other by the margin, or a
+  // camera saw the source. Only a sound stream with front-back resolution on can lack it.
+  bool side_resolved() const { return side_resolved_; }
 
   // Where the stream's line puts it at `t_ns`: the regression over its events of the last
   // position_fit_ms, followed at most max_extrapolation_ms past the last event (held after).
@@ -138,6 +145,7 @@ class Stream {
   bool behind_ = false;
   Line side_line_;  // the hypothesis the stream follows (invalid: none yet)
   bool seen_in_front_ = false;
+  bool side_resolved_ = false;
   // The fitted lines: value = v0 + slope * (t - fit_t0), seconds.
   Nanos fit_t0_ = 0;
   double az0_ = kNaN, az_slope_ = 0.0;

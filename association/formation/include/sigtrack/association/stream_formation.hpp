@@ -32,6 +32,7 @@ struct FormationStats {
   std::uint64_t absorbed = 0;    // sound groups of a frame beside their stream's event (by place)
   std::uint64_t not_joined = 0;  // heard while the motor ran, no confirmed stream took it
   std::uint64_t streams_ended = 0;
+  std::uint64_t started_behind = 0;  // sound streams started behind from memory (a voice back)
 };
 
 class StreamFormation {
@@ -63,6 +64,15 @@ class StreamFormation {
 
  private:
   void connect_frame(const Observation* first, std::size_t n);
+  // Where sound streams found behind ended (FormationSettings::front_back_memory_ms).
+  struct EndedBehind {
+    Nanos ended_ns;
+    double azimuth_deg;  // world, at its last event
+    double f0_hz;
+  };
+  std::vector<EndedBehind> ended_behind_;
+  // Whether a new sound stream from `o` should start behind (a voice back where it was).
+  bool remembered_behind(const Observation& o) const;
 
   FormationSettings formation_;
   DeassociationRules deassociation_;
