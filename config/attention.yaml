@@ -52,3 +52,16 @@ attention:
   # 500 ms keep-alive), first to what observes somebody at the association's place. A focus
   # stream that ends is replaced at once, also by what is at its place first.
   unobserved_release_ms: 1000
+  # Active audition (paper 1, 1: "active audition ... to improve perception"; the numbers are
+  # ours). Two ears hear a source behind the ears' axis at its front image; sig-association tells
+  # the two apart once the body has turned front_back_min_yaw_span_deg (10 deg) while the source
+  # is heard, and marks a sound stream front_back_unresolved until then. When the focus needs no
+  # turn (on target, or the body stopped at its yaw limit) and an attendable sound-only stream is
+  # unresolved, the head turns probe_deg one way and back about where it is: 15 deg so that a
+  # body at its limit, which can turn only one way, still turns more than 10 deg. A stream not
+  # resolved after probe_max_ms of it (a talker who fell silent, a source on the side line where
+  # front and back meet) is not probed again. 0 turns it off. sig-association asks for it only
+  # when it hears while the body turns (sound_motor_noise keep or join: a head whose motor noise
+  # is cancelled); with config/association.yaml's drop, for sig-sound's two ears, it never does.
+  probe_deg: 15.0
+  probe_max_ms: 4000

@@ -56,6 +56,8 @@ AttentionConfig load_attention_config(const config::Section& s) {
   c.target_deadband_deg = s.required_in_range<double>("target_deadband_deg", 0.0, 180.0);
   c.min_stream_span_ms = s.required_in_range<double>("min_stream_span_ms", 0.0, 600'000.0);
   c.unobserved_release_ms = s.required_in_range<double>("unobserved_release_ms", 0.0, 600'000.0);
+  c.probe_deg = s.required_in_range<double>("probe_deg", 0.0, 90.0);
+  c.probe_max_ms = s.required_in_range<double>("probe_max_ms", 0.0, 600'000.0);
   return c;
 }
 

@@ -184,7 +184,68 @@ FocusDecision FocusController::finish(const View& view, Nanos now_ns, Rule rule,
   d.focus_since_ns = focus_since_ns_;
   d.previous_focus_stream_id = previous_focus_id_;
   d.turning = rule == v1::MotorCommand::RULE_KEEP_WHILE_TURNING;
+  probe(view, now_ns, d);
   return d;
+}
+
+void FocusController::probe(const View& view, Nanos now_ns, FocusDecision& d) {
+  for (auto it = probe_exhausted_.begin(); it != probe_exhausted_.end();)
+    it = view.live.count(*it) == 0 ? probe_exhausted_.erase(it) : std::next(it);
+  std::vector<const Candidate*> unresolved;
+  if (config_.probe_deg > 0.0)
+    for (const auto& c : view.candidates)
+      if (c.cls == v1::MotorCommand::FOCUS_SOUND && c.stream->front_back_unresolved() &&
+          probe_exhausted_.count(c.stream->id()) == 0)
+        unresolved.push_back(&c);
+  const auto stop = [&] {
+    if (!probe_.active) return;
+    probe_.active = false;
+    last_motion_ns_ = now_ns;  // the focus's own target again: a new turn
+  };
+  const bool keeps =
+      d.rule == v1::MotorCommand::RULE_KEEP || d.rule == v1::MotorCommand::RULE_KEEP_ASSOCIATION;
+  if (unresolved.empty() || !keeps || focus_id_ == 0) {
+    stop();
+    return;
+  }
+  if (probe_.active && ms_between(probe_.since_ns, now_ns) >= config_.probe_max_ms) {
+    for (const auto* c : unresolved) probe_exhausted_.insert(c->stream->id());
+    stop();
+    return;
+  }
+  if (!probe_.active) {
+    // The focus's own turn first; a body stopped short of it is at its limit: probe away from it.
+    const double off_deg = geometry::angle_diff_deg(*target_yaw_deg_, view.body_yaw_deg);
+    const bool stalled = ms_between(last_motion_ns_, now_ns) > config_.stall_ms;
+    if (std::abs(off_deg) > config_.on_target_deg && !stalled) return;
+    double direction = 1.0;
+    if (std::abs(off_deg) > config_.on_target_deg)
+      direction = off_deg > 0.0 ? -1.0 : 1.0;
+    else if (geometry::angle_diff_deg(unresolved.front()->stream->azimuth_deg(),
+                                      view.body_yaw_deg) < 0.0)
+      direction = -1.0;
+    probe_ = Probe{true, view.body_yaw_deg, direction, now_ns, now_ns};
+  } else {
+    if (std::abs(view.velocity_deg_s) >= config_.stall_velocity_deg_s)
+      probe_.leg_motion_ns = now_ns;
+    // A leg ends once the body has stood still for stall_ms, there or at a limit: it then also
+    // hears the source at rest (sound heard while the motor runs may be dropped,
+    // sound_motor_noise).
+    if (ms_between(probe_.leg_motion_ns, now_ns) > config_.stall_ms) {
+      probe_.direction = -probe_.direction;
+      probe_.leg_motion_ns = now_ns;
+    }
+  }
+  std::string which;
+  for (const auto* c : unresolved)
+    which += fmt::format("{}{} ({:.1f} deg)", which.empty() ? "" : ", ", c->stream->id(),
+                         c->stream->azimuth_deg());
+  d.target_yaw_deg = geometry::wrap_deg(probe_.center_deg + probe_.direction * config_.probe_deg);
+  d.rule = v1::MotorCommand::RULE_PROBE_FRONT_BACK;
+  d.reason = fmt::format(
+      "active audition: turning to {:.1f} deg ({:+.0f} about {:.1f}) to tell front from back of "
+      "sound stream {}; {}",
+      d.target_yaw_deg, probe_.direction * config_.probe_deg, probe_.center_deg, which, d.reason);
 }
 
 FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos now_ns) {
@@ -422,7 +483,7 @@ FocusDecision FocusController::decide(const v1::StreamSnapshot& snapshot, Nanos 
 
   // Step 4: turning to bring the focused sound into view.
   const bool stalled = ms_between(last_motion_ns_, now_ns) > config_.stall_ms;
-  const bool turning = config_.keep_focus_while_turning &&
+  const bool turning = config_.keep_focus_while_turning && !probe_.active &&
                        focus_class_ == v1::MotorCommand::FOCUS_SOUND &&
                        std::abs(geometry::angle_diff_deg(*target_yaw_deg_, view.body_yaw_deg)) >
                            config_.on_target_deg &&

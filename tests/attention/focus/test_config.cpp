@@ -24,6 +24,8 @@ const char* kGood = R"(attention:
   target_deadband_deg: 2.0
   min_stream_span_ms: 150
   unobserved_release_ms: 1000
+  probe_deg: 15
+  probe_max_ms: 4000
 )";
 
 AttentionConfig load(const std::string& text) {
@@ -83,6 +85,9 @@ TEST(AttentionConfig, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("attention.focus_hold_ms"), std::string::npos) << e;
   e = error_of(replaced(kGood, "  min_dwell_ms: 1000\n", ""));
   EXPECT_NE(e.find("attention.min_dwell_ms"), std::string::npos) << e;
+  e = error_of(replaced(kGood, "probe_deg: 15", "probe_deg: 120"));  // more than a quarter turn
+  EXPECT_NE(e.find("attention.probe_deg"), std::string::npos) << e;
+  EXPECT_NE(e.find("attention-test.yaml:15"), std::string::npos) << e;
   e = error_of(std::string(kGood) + "  focus_hold_sec: 3\n");  // a typo is not ignored
   EXPECT_NE(e.find("focus_hold_sec"), std::string::npos) << e;
 }

@@ -13,126 +13,25 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <set>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "sigtrack/association/association_config.hpp"
-#include "sigtrack/association/association_engine.hpp"
-#include "sigtrack/attention/attention_config.hpp"
-#include "sigtrack/attention/focus_controller.hpp"
-#include "sigtrack/config/config.hpp"
+#include "closed_loop.hpp"
 #include "sigtrack/geometry/geometry.hpp"
-#include "sigtrack/sim/event_noise.hpp"
-#include "sigtrack/sim/events.hpp"
-#include "sigtrack/sim/scene.hpp"
-#include "sigtrack/sim/truth.hpp"
-#include "sigtrack/wire/messages.hpp"
 
 namespace sigtrack {
 namespace {
 
-namespace fs = std::filesystem;
 using MC = v1::MotorCommand;
+using closed_loop::Run;
+using closed_loop::Tick;
 
-fs::path source_dir() {
-  const char* d = std::getenv("SIGTRACK_SOURCE_DIR");
-  if (d == nullptr) throw std::runtime_error("SIGTRACK_SOURCE_DIR is not set (run through ctest)");
-  return d;
-}
-
-// The plant: the body turns towards the commanded yaw as a first-order lag (ours: tau = 0.5 s
-// turns 60 deg in about 1.5 s, the open-loop key-frames' pace), within the scene's yaw limits.
-constexpr double kPlantTau_s = 0.5;
-constexpr double kMotorCycle_s = 0.1;  // paper 2, Table 2: a motor event every 100 ms
-
-struct Tick {
-  double t_s = 0.0;  // the snapshot's time
-  attention::FocusDecision d;
-  double body_yaw_deg = 0.0;
-  std::vector<sim::PersonTruth> people;  // the truth at that time
-};
-
-struct Run {
-  std::vector<Tick> ticks;
-  std::string log;  // every focus change with its rule, for failure messages
-};
-
-Run run_closed_loop() {
-  sim::SceneOptions so;
-  so.check_files = false;  // the event level needs no faces or voices
-  so.event_defaults = sim::load_event_noise_file(sim::default_event_noise_file());
-  const auto scene =
-      sim::load_scene(source_dir() / "config" / "scenes" / "paper2-two-speakers.yaml", so);
-  const auto assoc_doc =
-      config::ConfigDocument::from_file(source_dir() / "config" / "association.yaml");
-  auto assoc_settings =
-      association::load_association_settings(assoc_doc.root().section("association"));
-  // The simulator's event level hears a talker as well while the body turns as at rest: its
-  // sound events then are kept, as the library's default and the replay tests have it (the
-  // shipped file drops them for sig-sound's two ears; types.hpp, sound_motor_noise).
-  assoc_settings.intake.sound_motor_noise = association::IntakeSettings::MotorNoiseSound::kKeep;
-  association::AssociationEngine engine(assoc_settings);
-  const auto att_doc =
-      config::ConfigDocument::from_file(source_dir() / "config" / "attention.yaml");
-  attention::FocusController controller(
-      attention::load_attention_config(att_doc.root().section("attention")));
-
-  Run run;
-  std::vector<sim::TruthFrame> truth;
-  std::set<std::pair<std::string, std::uint64_t>> fed;  // (node, sequence) already delivered
-  double yaw = scene.robot.initial_yaw_deg;
-  double target = yaw;
-  const int steps_per_cycle = static_cast<int>(std::lround(kMotorCycle_s / sim::kTruthStep_s));
-  std::vector<v1::StreamSnapshot> snapshots;
-  for (int cycle = 0;; ++cycle) {
-    // The body over the next cycle, following the last command.
-    for (int k = 0; k < steps_per_cycle; ++k) {
-      const double t_s = static_cast<double>(truth.size()) * sim::kTruthStep_s;
-      if (t_s > scene.duration_s + 1e-9) break;
-      truth.push_back(sim::truth_at(scene, t_s, yaw));
-      yaw += (target - yaw) * (sim::kTruthStep_s / kPlantTau_s);
-      yaw = std::clamp(yaw, scene.robot.yaw_min_deg, scene.robot.yaw_max_deg);
-    }
-    const double now_s = truth.back().t_s;
-    const auto now_ns = static_cast<clock::Nanos>(std::llround(now_s * 1e9));
-    // The events captured so far (the simulator is causal and draws per cycle: a longer truth
-    // only adds later events), delivered once each when they have arrived.
-    auto events = sim::sorted_by_arrival(sim::simulate_events(scene, truth));
-    for (const auto& e : events) {
-      if (e.arrival_time_ns > now_ns) continue;
-      if (!fed.insert({e.header().node(), e.header().sequence()}).second) continue;
-      engine.add(wire::type_of(e.proto()), e.proto());
-      if (const auto* m = std::get_if<v1::MotorState>(&e.message))
-        controller.on_motor_state({m->body_yaw_deg(), m->velocity_deg_s()});
-    }
-    snapshots.clear();
-    engine.advance(now_ns, snapshots);
-    for (const auto& snap : snapshots) {
-      Tick tick;
-      tick.t_s = static_cast<double>(snap.header().capture_time_ns()) / 1e9;
-      tick.d = controller.decide(snap, snap.header().capture_time_ns());
-      const auto& frame = truth[std::min(
-          truth.size() - 1, static_cast<std::size_t>(std::lround(tick.t_s / sim::kTruthStep_s)))];
-      tick.body_yaw_deg = frame.body_yaw_deg;
-      tick.people = frame.people;
-      target = tick.d.target_yaw_deg;
-      if (tick.d.changed)
-        run.log += fmt::format("{:6.2f} s  body {:6.1f}  focus {} ({}, {:.1f} deg) [{}] {}\n",
-                               tick.t_s, tick.body_yaw_deg, tick.d.focus_stream_id,
-                               attention::to_string(tick.d.focus_class), tick.d.focus_azimuth_deg,
-                               attention::rule_name(tick.d.rule), tick.d.reason);
-      run.ticks.push_back(std::move(tick));
-    }
-    if (now_s >= scene.duration_s - 1e-9) break;
-  }
-  return run;
-}
-
-const Run& closed_loop() {
-  static const Run r = run_closed_loop();
+const Run& closed_loop_run() {
+  static const Run r =
+      closed_loop::run("paper2-two-speakers.yaml", closed_loop::shipped_settings());
   return r;
 }
 
@@ -178,7 +77,7 @@ std::optional<double> first_time_on(const Run& r, const std::string& who, double
 }
 
 TEST(AttentionPaper2, RunsOverTheWholeScene) {
-  const auto& r = closed_loop();
+  const auto& r = closed_loop_run();
   ASSERT_FALSE(r.ticks.empty());
   // 20 s at one snapshot per 100 ms, less association's 200 ms delay at the end.
   EXPECT_GE(r.ticks.size(), 195u);
@@ -200,7 +99,7 @@ TEST(AttentionPaper2, RunsOverTheWholeScene) {
 // of it (200 ms association delay, 3 sound events to confirm a stream, 150 ms of events before
 // attention takes it, plus slack for misses).
 TEST(AttentionPaper2, TurnsToAsSoundFirst) {
-  const auto& r = closed_loop();
+  const auto& r = closed_loop_run();
   for (const auto& t : r.ticks)
     if (t.t_s < 1.0) {
       EXPECT_EQ(t.d.focus_stream_id, 0u) << t.t_s << " s\n" << r.log;
@@ -223,7 +122,7 @@ TEST(AttentionPaper2, TurnsToAsSoundFirst) {
 // is on A on at least 90 % of the ticks from A's first association to 10.2 s (a 10 % allowance
 // for a look at a false alarm never seen in the run; the focus must not go to B before B speaks).
 TEST(AttentionPaper2, KeepsAWhileAssociated) {
-  const auto& r = closed_loop();
+  const auto& r = closed_loop_run();
   std::optional<double> associated;
   for (const auto& t : r.ticks)
     if (t.d.focus_class == MC::FOCUS_ASSOCIATED && attended(t) == "mr_a") {
@@ -241,7 +140,7 @@ TEST(AttentionPaper2, KeepsAWhileAssociated) {
 // t6: B's new sound from out of sight takes the focus, by the priority rule, within a second of
 // B's first word (200 ms delay, stream confirmation, 300 ms of confirmation as a challenger).
 TEST(AttentionPaper2, TurnsToBsNewSoundAtT6) {
-  const auto& r = closed_loop();
+  const auto& r = closed_loop_run();
   const auto b = first_time_on(r, "mr_b", 10.0);
   ASSERT_TRUE(b.has_value()) << r.log;
   EXPECT_LE(*b, 11.0) << r.log;
@@ -257,7 +156,7 @@ TEST(AttentionPaper2, TurnsToBsNewSoundAtT6) {
 // 10 deg of B at the end (the deadband is 2 deg, the plant settles in ~1.5 s), and B is attended as
 // an associated stream once B speaks again after the pause (15.0 s) - by 18.0 s.
 TEST(AttentionPaper2, KeepsBAfterwards) {
-  const auto& r = closed_loop();
+  const auto& r = closed_loop_run();
   const auto b = first_time_on(r, "mr_b", 10.0);
   ASSERT_TRUE(b.has_value()) << r.log;
   EXPECT_GE(share_on(r, "mr_b", *b + 1.0, 20.0), 0.9) << r.log;
@@ -276,7 +175,7 @@ TEST(AttentionPaper2, KeepsBAfterwards) {
 // No flicker: the attended person changes exactly twice (nobody -> A, A -> B), however often
 // association re-forms the streams in between.
 TEST(AttentionPaper2, ThePersonAttendedChangesTwice) {
-  const auto& r = closed_loop();
+  const auto& r = closed_loop_run();
   std::vector<std::string> people;
   for (const auto& t : r.ticks) {
     const auto who = attended(t);

@@ -39,6 +39,11 @@ struct AttentionConfig {
   double target_deadband_deg = 2.0;
   double min_stream_span_ms = 150.0;
   double unobserved_release_ms = 1000.0;
+  // Active audition (0: off): a sound-only stream whose front and back are not told apart yet
+  // (sig-association's front_back_unresolved) makes the head turn probe_deg one way and back
+  // about where it is, for at most probe_max_ms per stream.
+  double probe_deg = 15.0;
+  double probe_max_ms = 4000.0;
 };
 
 // Where the body is, from the motor's state (world frame).

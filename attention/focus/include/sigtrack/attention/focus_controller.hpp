@@ -30,6 +30,12 @@
 //   NEW_ASSOCIATION (step 1) an associated stream that appeared after the focus was taken.
 //   KEEP_ASSOCIATION (step 2) the focused association lacks a side: keep it.
 //   KEEP           nothing calls for a change: track the focus.
+//   PROBE_FRONT_BACK (active audition) KEEP or KEEP_ASSOCIATION, while an attendable sound-only
+//                  stream is front_back_unresolved and the focus needs no turn (on target, or the
+//                  body stopped, e.g. at its yaw limit): the focus stays, and the target turns
+//                  probe_deg one way and back about the body's yaw, each leg until reached or the
+//                  body stops, for at most probe_max_ms per stream. Two ears hear a source behind
+//                  at its front image; the turn is what tells the two apart (sig-association).
 //   IDLE           nothing to attend: hold the last target.
 // Hysteresis: a challenger (FOLLOW_ASSOCIATION, PRIORITY, NEW_ASSOCIATION) takes the focus only
 // after winning for switch_confirm_ms without a break (a challenger that is the same source as
@@ -90,6 +96,10 @@ class FocusController {
   // The target follows the focus's direction through the deadband.
   void update_target(Nanos now_ns, bool new_focus);
   FocusDecision finish(const View& view, Nanos now_ns, Rule rule, std::string reason, bool changed);
+  // Active audition: a decision that keeps the focus, and needs no turn of its own, turns the
+  // head a little instead while an attendable sound-only stream's front and back are not told
+  // apart (PROBE_FRONT_BACK; AttentionConfig::probe_deg).
+  void probe(const View& view, Nanos now_ns, FocusDecision& d);
 
   AttentionConfig config_;
   // The focus.
@@ -114,6 +124,16 @@ class FocusController {
   std::map<std::uint64_t, v1::StreamKind> kinds_;  // also of members that left the snapshot
   std::optional<MotorView> motor_;
   std::optional<std::pair<Nanos, double>> last_snapshot_yaw_;  // (time, yaw) without a motor
+  // Active audition: the probe in progress, and the streams it gave up on.
+  struct Probe {
+    bool active = false;
+    double center_deg = 0.0;  // the body's yaw when it began
+    double direction = 1.0;   // the leg in progress turns to center + direction × probe_deg
+    Nanos since_ns = 0;
+    Nanos leg_motion_ns = 0;  // the body last moved in this leg (or the leg began)
+  };
+  Probe probe_;
+  std::set<std::uint64_t> probe_exhausted_;  // probed for probe_max_ms, still unresolved
   bool first_ = true;
 };
 
