@@ -58,9 +58,10 @@ attention:
   # is heard, and marks a sound stream front_back_unresolved until then. When the focus needs no
   # turn (on target, or the body stopped at its yaw limit) and an attendable sound-only stream is
   # unresolved, the head turns probe_deg one way and back about where it is: 15 deg so that a
-  # body at its limit, which can turn only one way, still turns more than 10 deg. A stream not
-  # resolved after probe_max_ms of it (a talker who fell silent, a source on the side line where
-  # front and back meet) is not probed again. 0 turns it off. sig-association asks for it only
+  # body at its limit, which can turn only one way, still turns more than 10 deg. Each leg ends
+  # once the body has stood still for stall_ms. The streams a probe of probe_max_ms left
+  # unresolved (a talker who fell silent, a source on the side line where front and back meet)
+  # are not probed again. 0 turns it off. sig-association asks for it only
   # when it hears while the body turns (sound_motor_noise keep or join: a head whose motor noise
   # is cancelled); with config/association.yaml's drop, for sig-sound's two ears, it never does.
   probe_deg: 15.0

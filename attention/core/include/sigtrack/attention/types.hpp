@@ -41,7 +41,8 @@ struct AttentionConfig {
   double unobserved_release_ms = 1000.0;
   // Active audition (0: off): a sound-only stream whose front and back are not told apart yet
   // (sig-association's front_back_unresolved) makes the head turn probe_deg one way and back
-  // about where it is, for at most probe_max_ms per stream.
+  // about where it is; a probe that has lasted probe_max_ms gives up on the streams it left
+  // unresolved.
   double probe_deg = 15.0;
   double probe_max_ms = 4000.0;
 };

@@ -33,8 +33,9 @@
 //   PROBE_FRONT_BACK (active audition) KEEP or KEEP_ASSOCIATION, while an attendable sound-only
 //                  stream is front_back_unresolved and the focus needs no turn (on target, or the
 //                  body stopped, e.g. at its yaw limit): the focus stays, and the target turns
-//                  probe_deg one way and back about the body's yaw, each leg until reached or the
-//                  body stops, for at most probe_max_ms per stream. Two ears hear a source behind
+//                  probe_deg one way and back about the body's yaw, each leg until the body has
+//                  stood still for stall_ms; after probe_max_ms it gives up on the streams still
+//                  unresolved (never probed again). Two ears hear a source behind
 //                  at its front image; the turn is what tells the two apart (sig-association).
 //   IDLE           nothing to attend: hold the last target.
 // Hysteresis: a challenger (FOLLOW_ASSOCIATION, PRIORITY, NEW_ASSOCIATION) takes the focus only
