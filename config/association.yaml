@@ -70,9 +70,6 @@ association:
       # where a stream of the same voice found behind ended within memory_ms starts behind
       # (ours: a pause between turns of a conversation; 0: off).
       memory_ms: 10000
-      # A sound stream whose side is not known at the mirror of one whose side is: one voice heard
-      # at its front image, merged as a duplicate into the known one (ours).
-      mirror_duplicates: true
 
   # Two streams are associated when close "for more than 50% of the 1 sec period".
   association_rules:

@@ -93,7 +93,6 @@ AssociationSettings load_association_settings(const config::Section& a) {
           fb->get_in_range<double>("decision_margin", f.front_back_decision_margin, 0.0, 1e6);
       f.front_back_memory_ms =
           fb->get_in_range<double>("memory_ms", f.front_back_memory_ms, 0.0, 6e5);
-      f.mirror_duplicates = fb->get<bool>("mirror_duplicates", f.mirror_duplicates);
     }
   }
   if (const auto ar = a.optional_section("association_rules")) {

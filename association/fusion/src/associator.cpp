@@ -315,28 +315,16 @@ void Associator::merge_duplicates(Nanos t_ns, std::vector<std::uint64_t>& ended)
       const Position pa = a.position_at(t_ns);
       const Position pb = b.position_at(t_ns);
       bool same = false;
-      // A sound stream whose side is not known yet at the mirror of one whose side is: the same
-      // voice heard at its front image (a group the front-back track did not take).
-      bool mirrored = false;
-      if (a.modality() == Modality::kSound) {
-        const double gate_deg = f.duplicate_gate_factor * f.sound_max_azimuth_diff_deg;
-        const bool related = f.sound_streams_by_place ||
-                             harmonic_mismatch(a.f0_hz(), b.f0_hz(), f.max_harmonic_number,
-                                               f.harmonic_tolerance) >= 0.0;
-        same = related && azimuth_distance_deg(pa.azimuth_deg, pb.azimuth_deg) <= gate_deg;
-        if (related && !same && f.mirror_duplicates && a.side_resolved() != b.side_resolved()) {
-          const Stream& open = a.side_resolved() ? b : a;
-          const Position known = (&open == &a ? pb : pa);
-          const Position other = open.other_side_position_at(t_ns);
-          mirrored = other.located() &&
-                     azimuth_distance_deg(other.azimuth_deg, known.azimuth_deg) <= gate_deg;
-          same = mirrored;
-        }
-      } else {
+      if (a.modality() == Modality::kSound)
+        same = (f.sound_streams_by_place ||
+                harmonic_mismatch(a.f0_hz(), b.f0_hz(), f.max_harmonic_number,
+                                  f.harmonic_tolerance) >= 0.0) &&
+               azimuth_distance_deg(pa.azimuth_deg, pb.azimuth_deg) <=
+                   f.duplicate_gate_factor * f.sound_max_azimuth_diff_deg;
+      else
         same = a.label() == b.label() &&
                within_face_gate(pa, pb, f.duplicate_gate_factor * f.face_max_distance_m,
                                 f.face_range_tolerance_rel);
-      }
       // Pair keys of same-type pairs never collide with lower-level pairs (different types).
       record_pair(a.key(), b.key(), same);
       // Like an association: side by side for more than min_close_fraction of the window.
@@ -348,11 +336,9 @@ void Associator::merge_duplicates(Nanos t_ns, std::vector<std::uint64_t>& ended)
                          pairs_[pair_key(a.key(), b.key())].run >= f.duplicate_quick_ticks;
       if (!quick && !(close_fraction(a.key(), b.key()) > settings_.association.min_close_fraction))
         continue;
-      // Keep the one whose side is known (mirrored); else the associated one; else the older.
+      // Keep the associated one; else the older.
       Stream* keep = &a;
-      if (mirrored)
-        keep = a.side_resolved() ? &a : &b;
-      else if ((a.association() != 0) != (b.association() != 0))
+      if ((a.association() != 0) != (b.association() != 0))
         keep = a.association() != 0 ? &a : &b;
       else
         keep = older(a, b) ? &a : &b;

@@ -304,40 +304,6 @@ TEST(Duplicates, AnotherGroupOfTheSameFrameBesideItsStreamIsAbsorbed) {
   }
 }
 
-// Ours (front_back.mirror_duplicates): a talker behind at 150° world, found behind while the body
-// turns 0° -> 40° (1-2 s); from 2.5 s a second group of the voice (100 Hz, in frames of its own)
-// starts a stream at the front image, 110° (heard at body 70° with the body at 40°), which has
-// no turn to tell its side by. It is the known stream's mirror: merged into it (by the window
-// rule, > 50 % of 1 s) by 4.0 s, the known one kept. Off, both stay.
-TEST(Duplicates, AStreamAtTheMirrorOfOneFoundBehindIsItsDuplicate) {
-  for (const bool on : {true, false}) {
-    AssociationSettings settings;
-    settings.formation.mirror_duplicates = on;
-    Driver d(settings, -1.0);  // the motor states below
-    const auto yaw = [](double t) { return t < 1.0 ? 0.0 : (t < 2.0 ? 40.0 * (t - 1.0) : 40.0); };
-    for (double t = 0.0; t <= 5.0 + 1e-9; t += 0.1)
-      d.engine().add_motor_state(testing::s_to_ns(t), yaw(t));
-    // The ears fold body azimuth 150 - yaw (> 90°) to 180 - (150 - yaw).
-    const auto heard = [&](double t) { return 180.0 - (150.0 - yaw(t)); };
-    d.every(0.0, 4.5, 0.03, [&](double t) { return sound(t, heard(t), 150.0); });
-    d.every(2.5, 4.5, 0.03, [&](double t) { return sound(t + 0.001, heard(t), 100.0); });
-    d.process_until(2.4);
-    const auto before = of_kind(d.last(), v1::STREAM_SOUND);
-    ASSERT_EQ(before.size(), 1U);
-    EXPECT_NEAR(before[0].azimuth_deg(), 150.0, 3.0);
-    EXPECT_FALSE(before[0].front_back_unresolved());
-    d.process_until(4.0);
-    const auto after = of_kind(d.last(), v1::STREAM_SOUND);
-    ASSERT_EQ(after.size(), on ? 1U : 2U) << on;
-    EXPECT_EQ(after[0].id(), before[0].id());
-    EXPECT_NEAR(after[0].azimuth_deg(), 150.0, 3.0);
-    if (!on) {
-      EXPECT_NEAR(after[1].azimuth_deg(), 110.0, 3.0);
-      EXPECT_TRUE(after[1].front_back_unresolved());
-    }
-  }
-}
-
 // Ids: the association takes over its oldest member's id (the track a subscriber followed);
 // that member gets a fresh one.
 TEST(Ids, AssociationContinuesTheOldestMembersId) {

@@ -73,7 +73,7 @@ const std::vector<Compared>& compared() {
 
 // Each talker starts out unresolved at least once, and is probed; yet the head does not shake all
 // the time (the probe ends when the streams are resolved, or after probe_max_ms of a stream):
-// measured 38 / 34 / 24 of the 200 ticks.
+// measured 64 / 57 / 38 of the 200 ticks.
 TEST(ActiveAudition, TheProbeIsUsedAndEnds) {
   for (const auto& c : compared()) {
     EXPECT_GE(c.probe_ticks, 20) << c.seed;
@@ -81,8 +81,8 @@ TEST(ActiveAudition, TheProbeIsUsedAndEnds) {
   }
 }
 
-// Measured (this code, seeds 2012 / 11 / 12): MOTA 0.54 / 0.46 / 0.61 with the probe against
-// 0.02 / -0.08 / 0.30 without; B's coverage 0.66 / 0.66 / 0.77 against 0.17 / 0.11 / 0.47 (A's
+// Measured (this code, seeds 2012 / 11 / 12): MOTA 0.41 / 0.27 / 0.52 with the probe against
+// 0.02 / -0.11 / 0.21 without; B's coverage 0.59 / 0.66 / 0.77 against 0.17 / 0.13 / 0.47 (A's
 // first turn to the limit already resolves A: 0.88 / 0.95 / 0.94 either way). The bounds: a gain
 // of at least 0.15 in MOTA and in B's coverage on every draw, half the smallest gain measured
 // (0.31, 0.30), so that a probe which stops telling the sides apart fails while the noise of one

@@ -196,10 +196,6 @@ struct FormationSettings {
   // next turn; the stream stays front_back_unresolved, and the front-back test may still move
   // it (0: off).
   double front_back_memory_ms = 10000.0;  // ours: a pause between turns of a conversation
-  // A sound stream whose side is not known, at the mirror of one whose side is (within the
-  // duplicate gate, F0 related as for duplicates), is a duplicate of it: one voice heard at its
-  // front image by a group the known stream's track did not take (ours).
-  bool mirror_duplicates = true;
 };
 
 struct AssociationRules {
