@@ -34,19 +34,13 @@ bool within_face_gate(const Position& a, const Position& b, double gate_m,
   return across <= gate_m && along <= gate_m + range_tolerance_rel * mean_r;
 }
 
-namespace {
-// The direction behind the ears that sounds like body azimuth θ in front: mirrored about the
-// interaural axis (±90°).
-double mirrored_body_azimuth_deg(double theta_deg) {
-  return (theta_deg >= 0.0 ? 180.0 : -180.0) - theta_deg;
-}
-
-// The world azimuth of a sound heard at body azimuth θ with the body at `yaw`: θ in front, or its
-// mirror behind (not wrapped).
 double candidate_world_deg(double theta_deg, double yaw_deg, bool behind) {
-  return yaw_deg + (behind ? mirrored_body_azimuth_deg(theta_deg) : theta_deg);
+  // The direction behind the ears that sounds like θ in front: mirrored about the interaural axis.
+  const double mirrored_deg = (theta_deg >= 0.0 ? 180.0 : -180.0) - theta_deg;
+  return yaw_deg + (behind ? mirrored_deg : theta_deg);
 }
 
+namespace {
 bool is_behind(double body_azimuth_deg) {
   return std::abs(wrap_azimuth_deg(body_azimuth_deg)) > 90.0;
 }

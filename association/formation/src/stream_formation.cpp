@@ -197,15 +197,15 @@ bool StreamFormation::remembered_behind(const Observation& o) const {
       o.f0_hz <= 0.0)
     return false;
   const double front = o.azimuth_deg;
-  const double mirror_body = (o.body_azimuth_deg >= 0.0 ? 180.0 : -180.0) - o.body_azimuth_deg;
-  const double back = wrap_azimuth_deg(o.body_yaw_deg + mirror_body);
+  const double back =
+      wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, true));
   const double gate = formation_.sound_max_azimuth_diff_deg;
   // Near the side line the two readings are within the gate of each other: nothing to choose.
   if (azimuth_distance_deg(front, back) <= 2.0 * gate) return false;
   bool behind = false;
   for (const auto& e : ended_behind_) {
     if (ns_to_ms(o.time_ns - e.ended_ns) > formation_.front_back_memory_ms) continue;
-    if (std::abs(o.f0_hz / e.f0_hz - 1.0) > formation_.harmonic_tolerance) continue;
+    if (harmonic_mismatch(e.f0_hz, o.f0_hz, 1, formation_.harmonic_tolerance) < 0.0) continue;
     if (azimuth_distance_deg(front, e.azimuth_deg) <= gate) return false;  // in front as well
     behind = behind || azimuth_distance_deg(back, e.azimuth_deg) <= gate;
   }

@@ -30,6 +30,9 @@ bool within_face_gate(const Position& a, const Position& b, double gate_m,
 // Smallest angle between two azimuths, [0, 180].
 double azimuth_distance_deg(double a_deg, double b_deg);
 double wrap_azimuth_deg(double a_deg);
+// The world azimuth of a sound heard at body azimuth θ with the body at `yaw_deg`: θ in front, or
+// its mirror ±180° − θ behind the ears' axis (not wrapped).
+double candidate_world_deg(double theta_deg, double yaw_deg, bool behind);
 
 class Stream {
  public:
