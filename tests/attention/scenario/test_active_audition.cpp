@@ -13,20 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "../../support/snapshot_score.hpp"
 #include "closed_loop.hpp"
-#include "sigtrack/sim/score.hpp"
-#include "sigtrack/sim/score_adapters.hpp"
 
 namespace sigtrack {
 namespace {
-
-sim::ScoreResult score_run(const closed_loop::Run& r) {
-  std::vector<sim::TimedHypotheses> obs;
-  for (const auto& snap : r.snapshots)
-    obs.push_back({static_cast<double>(snap.header().capture_time_ns()) / 1e9,
-                   sim::hypotheses_from_snapshot(snap)});
-  return sim::score(sim::resample(r.truth, obs, sim::HypothesisKind::kStreams));
-}
 
 double coverage_of(const sim::ScoreResult& s, const std::string& name) {
   for (const auto& p : s.people)
@@ -54,9 +45,9 @@ const std::vector<Compared>& compared() {
       int probing = 0;
       for (const auto& t : r.ticks)
         probing += t.d.rule == v1::MotorCommand::RULE_PROBE_FRONT_BACK ? 1 : 0;
-      out.push_back({seed, score_run(r),
-                     score_run(closed_loop::run("paper1-unseen-talkers.yaml", off, seed)), probing,
-                     r.log});
+      const auto r_off = closed_loop::run("paper1-unseen-talkers.yaml", off, seed);
+      out.push_back({seed, testing::score_snapshots(r.snapshots, r.truth),
+                     testing::score_snapshots(r_off.snapshots, r_off.truth), probing, r.log});
       const auto& c = out.back();
       std::cout << fmt::format(
           "seed {:4}: MOTA {:.3f} (probe off {:.3f}), coverage A {:.2f} ({:.2f}) B {:.2f} "
