@@ -66,6 +66,18 @@ audition:
     max_lowest_harmonic: 3
     min_f0_separation: 0.15
     max_groups: 4
+    # Where the F0 candidates come from: peaks (each free peak / 1..max_subharmonic, the best
+    # comb greedily) or salience: first the F0s a multi-F0 estimator finds on the spectrum above
+    # the floor (Klapuri 2006, audition/harmonics/multi_f0.hpp), then the peak search on the
+    # peaks they left. salience: its groups' F0 is the voice's more often in a room.
+    f0_candidates: salience
+    salience:
+      alpha_hz: 27             # Klapuri 2006, Eq. (4), for 93 ms frames (ours are 85 ms)
+      beta_hz: 320
+      whitening_nu: 0.33       # §2.1
+      cancellation: 0.89       # d, §2.3
+      polyphony_gamma: 0.70    # §2.4
+      tau_step_samples: 0.5    # §2.2
   # F0 tracks (ours): a group continues a track within 15 % of its F0; the interaural evidence
   # sums the track's last 240 ms (integrating over time, issue 4 step 5).
   tracks:

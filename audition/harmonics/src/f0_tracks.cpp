@@ -15,6 +15,10 @@ HarmonicTracker::HarmonicTracker(const HarmonicsConfig& config, double frame_per
   }
   window_frames_ = static_cast<std::uint64_t>(std::max<long long>(
       1, std::llround(config.tracking.evidence_window_ms / (1000.0 * frame_period_s))));
+  const GroupingConfig& g = config.grouping;
+  if (g.f0_candidates == F0Candidates::kSalience) {
+    estimator_.emplace(g.f0_min_hz, g.f0_max_hz, g.band_max_hz, g.salience);
+  }
 }
 
 std::vector<std::uint64_t> HarmonicTracker::live_track_ids() const {
@@ -28,7 +32,19 @@ std::vector<F0TrackUpdate> HarmonicTracker::process(const PeakFrame& frame) {
   std::vector<double> priors;
   priors.reserve(tracks_.size());
   for (const Track& t : tracks_) priors.push_back(t.last_f0_hz);
-  const std::vector<HarmonicGroup> groups = group_harmonics(frame.peaks, config_.grouping, priors);
+  std::vector<F0Estimate> estimates;
+  // A group needs min_harmonics peaks of its own: a frame with fewer peaks per voice than that
+  // has no more voices to find.
+  const int voices_possible =
+      std::min<int>(config_.grouping.max_groups, static_cast<int>(frame.peaks.size()) /
+                                                     std::max(1, config_.grouping.min_harmonics));
+  if (estimator_ && voices_possible > 0) {
+    estimates = estimator_->estimate(
+        {frame.above_floor_power, frame.spectrum_first_bin, frame.bin_hz, frame.sample_rate_hz},
+        voices_possible, config_.grouping.min_f0_separation);
+  }
+  const std::vector<HarmonicGroup> groups =
+      group_harmonics(frame.peaks, config_.grouping, priors, estimates);
 
   // Continuity: nearest (relative F0) group-track pairs first, each side used once.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;

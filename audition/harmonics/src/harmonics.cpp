@@ -35,9 +35,26 @@ class Grouper {
         slot_distance_(slot_.size(), 0.0),
         masked_(slot_.size(), false) {}
 
-  std::vector<HarmonicGroup> run(std::span<const double> prior_f0_hz) {
-    priors_ = prior_f0_hz;
+  // F0s from a multi-F0 estimator, in its order: each collects its free peaks (refined by least
+  // squares) and must pass the tests a peak comb does.
+  std::vector<HarmonicGroup> run_estimates(std::span<const F0Estimate> estimates) {
     std::vector<HarmonicGroup> groups;
+    for (const F0Estimate& e : estimates) {
+      if (static_cast<int>(groups.size()) >= config_.max_groups) break;
+      const Collection best = refine(e.f0_hz);
+      if (!best.valid) continue;
+      const bool duplicate = std::any_of(groups.begin(), groups.end(), [&](const HarmonicGroup& g) {
+        return std::abs(best.f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
+      });
+      if (duplicate) continue;
+      groups.push_back(take(best));
+    }
+    return groups;
+  }
+
+  std::vector<HarmonicGroup> run(std::span<const double> prior_f0_hz,
+                                 std::vector<HarmonicGroup> groups = {}) {
+    priors_ = prior_f0_hz;
     std::vector<Collection> found;
     // Each pass takes one comb's peaks; dropped duplicates also take a pass (bounded).
     for (int pass = 0;
@@ -229,7 +246,8 @@ NearestHarmonic nearest_harmonic(double ratio) {
 
 std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
                                            const GroupingConfig& config,
-                                           std::span<const double> prior_f0_hz) {
+                                           std::span<const double> prior_f0_hz,
+                                           std::span<const F0Estimate> estimates) {
   if (!(config.harmonicity_tolerance > 0.0 && config.harmonicity_tolerance < 0.5) ||
       !(config.f0_min_hz > 0.0 && config.f0_min_hz < config.f0_max_hz) ||
       config.min_harmonics < 1 || config.max_harmonic_number < 1 || config.max_subharmonic < 1 ||
@@ -237,6 +255,11 @@ std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
     throw std::invalid_argument("group_harmonics: bad GroupingConfig (see validate())");
   }
   Grouper grouper(peaks, config);
+  if (config.f0_candidates == F0Candidates::kSalience) {
+    // The estimator's voices first; then the greedy comb search on the peaks they left, as
+    // with kPeaks (a voice the estimator's polyphony test stopped before).
+    return grouper.run(prior_f0_hz, grouper.run_estimates(estimates));
+  }
   return grouper.run(prior_f0_hz);
 }
 

@@ -32,6 +32,8 @@ void validate(const HarmonicsConfig& c) {
         "must be in [0, 1)");
   check(g.max_groups >= 0, "harmonics.max_groups", "must be >= 0");
   check(g.band_min_hz >= 0.0, "peaks.min_hz", "must be >= 0");
+  check(g.band_max_hz > g.f0_max_hz, "peaks.max_hz", "must be above harmonics.f0_max_hz");
+  validate(g.salience);
   const TrackingConfig& t = c.tracking;
   check(t.continuity_tolerance > 0.0 && t.continuity_tolerance < 1.0, "tracks.continuity_tolerance",
         "must be in (0, 1)");
@@ -52,6 +54,7 @@ HarmonicsConfig load_harmonics_config(const config::Section& audition) {
       audition.get_in_range<double>("harmonicity_tolerance", g.harmonicity_tolerance, 1e-6, 0.499);
   if (const auto s = audition.optional_section("peaks")) {
     g.band_min_hz = s->get_in_range<double>("min_hz", g.band_min_hz, 0.0, 1e6);
+    g.band_max_hz = s->get_in_range<double>("max_hz", g.band_max_hz, 0.0, 1e6);
   }
   if (const auto s = audition.optional_section("harmonics")) {
     g.f0_min_hz = s->get_in_range<double>("f0_min_hz", g.f0_min_hz, 1.0, 10'000.0);
@@ -75,6 +78,19 @@ HarmonicsConfig load_harmonics_config(const config::Section& audition) {
     g.min_f0_separation =
         s->get_in_range<double>("min_f0_separation", g.min_f0_separation, 0.0, 0.999);
     g.max_groups = s->get_in_range<int>("max_groups", g.max_groups, 0, 64);
+    g.f0_candidates = s->get_choice("f0_candidates", "peaks", {"peaks", "salience"}) == "salience"
+                          ? F0Candidates::kSalience
+                          : F0Candidates::kPeaks;
+    if (const auto sal = s->optional_section("salience")) {
+      SalienceConfig& k = g.salience;
+      k.alpha_hz = sal->get_in_range<double>("alpha_hz", k.alpha_hz, 0.0, 10'000.0);
+      k.beta_hz = sal->get_in_range<double>("beta_hz", k.beta_hz, 1e-3, 100'000.0);
+      k.whitening_nu = sal->get_in_range<double>("whitening_nu", k.whitening_nu, 0.0, 1.0);
+      k.cancellation = sal->get_in_range<double>("cancellation", k.cancellation, 0.0, 1.0);
+      k.polyphony_gamma = sal->get_in_range<double>("polyphony_gamma", k.polyphony_gamma, 0.0, 1.0);
+      k.tau_step_samples =
+          sal->get_in_range<double>("tau_step_samples", k.tau_step_samples, 1e-3, 4.0);
+    }
   }
   if (const auto s = audition.optional_section("tracks")) {
     TrackingConfig& t = c.tracking;

@@ -133,6 +133,14 @@ void PeakDetector::process(const StftFrame& frame, PeakFrame& out) {
               });
   }
   out.peaks.assign(candidates_.begin(), candidates_.end());
+  out.spectrum_first_bin = first_bin_;
+  out.bin_hz = bin_hz_;
+  out.sample_rate_hz = static_cast<double>(config_.stft.sample_rate_hz);
+  out.above_floor_power.resize(power_.size());
+  for (std::size_t i = 0; i < power_.size(); ++i) {
+    const double floor = have_floor ? floor_.floor(static_cast<int>(i)) : power_[i];
+    out.above_floor_power[i] = static_cast<float>(std::max(0.0, power_[i] - floor));
+  }
 
   floor_.update(power_);
   // Keep the last lookback_frames_ spectra, reusing the oldest buffer.

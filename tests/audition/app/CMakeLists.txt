@@ -20,6 +20,7 @@ endfunction()
 sigtrack_sound_app_test(test_sound_bad_input test_bad_input.cpp 60)
 sigtrack_sound_app_test(test_sound_accuracy_one_talker test_accuracy_one_talker.cpp 240)
 sigtrack_sound_app_test(test_sound_two_talkers test_two_talkers.cpp 180)
+sigtrack_sound_app_test(test_sound_f0_in_room test_f0_in_room.cpp 180)
 sigtrack_sound_app_test(test_sound_false_events test_false_events.cpp 120)
 sigtrack_sound_app_test(test_sound_motor_noise test_motor_noise.cpp 180)
 # The harness itself (scorer, voicing rule, rendered truth), without sig-sound.

@@ -128,12 +128,17 @@ class TwoTalkers : public ::testing::TestWithParam<Condition> {};
 // default method, harmonic_srp). The scene must give the test something to count: the voicing
 // rule finds blocks where both are voiced (over a second of them).
 // NOT MET YET. Pipeline of 2026-12-14 (the floor held within 6 dB of its 1.5 s minimum,
-// noise_floor.cap_above_min_db); harmonic_srp / paper / GCC-PHAT on the same events, of 80
+// noise_floor.cap_above_min_db; F0 candidates from the multi-F0 estimator first,
+// harmonics.f0_candidates salience); harmonic_srp / paper / GCC-PHAT on the same events, of 80
 // blocks where both are voiced:
-//   KEMAR scenes, sphere model:  SNR 20 dB 47.5 / 20.0 / 23.8 %, SNR 10 dB 32.5 / 10.0 / 16.2 %
-//   sphere scenes, KEMAR model:  SNR 20 dB 45.0 / 26.2 / 21.2 %, SNR 10 dB 27.5 / 21.2 / 17.5 %
-// (with the floor held at its minimum + 20 dB: harmonic_srp 30.0 / 17.5 / 33.8 / 20.0 %: the
-// floor crept up into the two voices' continuous speech; see noise_floor.hpp).
+//   KEMAR scenes, sphere model:  SNR 20 dB 47.5 / 27.5 / 21.2 %, SNR 10 dB 32.5 / 18.8 / 18.8 %
+//   sphere scenes, KEMAR model:  SNR 20 dB 46.2 / 36.2 / 20.0 %, SNR 10 dB 31.2 / 15.0 / 20.0 %
+// (with F0 candidates from the peaks alone, harmonic_srp 47.5 / 32.5 / 45.0 / 27.5 %; with the
+// estimator's groups only, no peak search after them, 38.8 / 25.0 / 36.2 / 23.8 %: the
+// estimator names the voices' F0 better, test_f0_in_room.cpp, but finds the second voice of
+// a frame less often than the combs; with the floor held at its minimum + 20 dB: harmonic_srp
+// 30.0 / 17.5 / 33.8 / 20.0 %, the floor crept up into the two voices' continuous speech; see
+// noise_floor.hpp).
 // What is left: in a third of the blocks only one group per frame is found. The two voices'
 // F0s are close (both mostly 170-260 Hz; within 15 % of each other in 46 % of those frames, and
 // a group within min_f0_separation of an earlier one is dropped as its glide), and in a room
@@ -155,9 +160,9 @@ TEST_P(TwoTalkers, DISABLED_BothReportedInAtLeast70PercentOfBlocksWhereBothSpeak
 
 // The paper's method (selectable, a secondary guard) at what it meets today (figures above): both
 // talkers are placed within +-10 deg in the same 0.1 s block at least sometimes (>= 5 % at SNR
-// 20 dB, >= 2 % at 10 dB, today 20.0-26.2 and 10.0-21.2 %: a pipeline that gave one group per
+// 20 dB, >= 2 % at 10 dB, today 27.5-36.2 and 15.0-18.8 %: a pipeline that gave one group per
 // frame would score 0), and each talker alone is placed within +-10 deg in at least 8 % of its
-// voiced blocks (today 9.5-72 %: the woman at -50 deg beside the man at +10 is the worst).
+// voiced blocks (today 24-75 %: the woman at -50 deg beside the man at +10 is the worst).
 TEST_P(TwoTalkers, BothReportedAtLeastToday) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.paper.both_voiced_blocks, 10U);
@@ -169,12 +174,12 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
 
 // The harmonic steered response (method harmonic_srp, the default) on the same events, measured
 // with the pipeline of 2026-12-14 (harmonic_srp / paper / GCC-PHAT; MAE deg):
-//   KEMAR scenes, sphere model:  SNR 20 dB MAE 4.9 / 11.1 / 3.7, SNR 10 dB 5.1 / 9.6 / 3.9
-//   sphere scenes, KEMAR model:  SNR 20 dB MAE 4.7 /  8.9 / 2.8, SNR 10 dB 5.1 / 8.0 / 3.2
+//   KEMAR scenes, sphere model:  SNR 20 dB MAE 4.6 /  9.7 / 3.8, SNR 10 dB 5.3 / 10.0 / 3.8
+//   sphere scenes, KEMAR model:  SNR 20 dB MAE 4.8 /  8.1 / 2.8, SNR 10 dB 4.9 /  7.8 / 3.5
 // (both reported: figures above). It places the talkers better than Eq. (1)-(3) in every
 // condition (same events, same rule: no tolerance), and both talkers are reported at least at
-// today's level less a few blocks: >= 40 % at SNR 20 dB (today 47.5 and 45.0 %), >= 22 % at
-// 10 dB (today 32.5 and 27.5 %; 80 blocks, so 4 blocks of slack).
+// today's level less a few blocks: >= 40 % at SNR 20 dB (today 47.5 and 46.2 %), >= 22 % at
+// 10 dB (today 32.5 and 31.2 %; 80 blocks, so 4 blocks of slack or more).
 TEST_P(TwoTalkers, HarmonicSrpErrsLessThanThePaperMethod) {
   const Measured& m = measure(GetParam());
   EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << GetParam().name();

@@ -9,3 +9,5 @@ sigtrack_add_test(test_audition_harmonics_config SOURCES test_harmonics_config.c
 # Recorded speech (Debian's Asterisk prompts) through sim/audio's soxr loader: tests only.
 sigtrack_add_test(test_audition_harmonics_speech SOURCES test_speech.cpp
   DEPS sigtrack::audition_harmonics sigtrack::sim_audio LABELS integration TIMEOUT 120)
+sigtrack_add_test(test_audition_harmonics_multi_f0 SOURCES test_multi_f0.cpp
+  DEPS sigtrack::audition_harmonics LABELS unit TIMEOUT 60)

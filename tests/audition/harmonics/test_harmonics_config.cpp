@@ -21,6 +21,7 @@ constexpr const char* kProposedBlock = R"(
 audition:
   peaks:
     min_hz: 90
+    max_hz: 3000
   harmonicity_tolerance: 0.06
   harmonics:
     f0_min_hz: 80
@@ -36,6 +37,14 @@ audition:
     max_lowest_harmonic: 3
     min_f0_separation: 0.15
     max_groups: 4
+    f0_candidates: peaks
+    salience:
+      alpha_hz: 27
+      beta_hz: 320
+      whitening_nu: 0.33
+      cancellation: 0.89
+      polyphony_gamma: 0.70
+      tau_step_samples: 0.5
   tracks:
     continuity_tolerance: 0.15
     max_gap_frames: 2
@@ -71,6 +80,14 @@ TEST(HarmonicsConfig, TheProposedBlockHoldsTheDefaultsAndEveryKeyIsRead) {
   EXPECT_EQ(g.max_lowest_harmonic, d.grouping.max_lowest_harmonic);
   EXPECT_EQ(g.min_f0_separation, d.grouping.min_f0_separation);
   EXPECT_EQ(g.max_groups, d.grouping.max_groups);
+  EXPECT_EQ(g.band_max_hz, d.grouping.band_max_hz);
+  EXPECT_EQ(g.f0_candidates, d.grouping.f0_candidates);
+  EXPECT_EQ(g.salience.alpha_hz, d.grouping.salience.alpha_hz);
+  EXPECT_EQ(g.salience.beta_hz, d.grouping.salience.beta_hz);
+  EXPECT_EQ(g.salience.whitening_nu, d.grouping.salience.whitening_nu);
+  EXPECT_EQ(g.salience.cancellation, d.grouping.salience.cancellation);
+  EXPECT_EQ(g.salience.polyphony_gamma, d.grouping.salience.polyphony_gamma);
+  EXPECT_EQ(g.salience.tau_step_samples, d.grouping.salience.tau_step_samples);
   EXPECT_EQ(c.tracking.continuity_tolerance, d.tracking.continuity_tolerance);
   EXPECT_EQ(c.tracking.max_gap_frames, d.tracking.max_gap_frames);
   EXPECT_EQ(c.tracking.evidence_window_ms, d.tracking.evidence_window_ms);
@@ -89,6 +106,8 @@ TEST(HarmonicsConfig, ReadsThePapersToleranceFromTheProjectsSoundYaml) {
   const HarmonicsConfig c = load_harmonics_config(doc.root().section("audition"));
   EXPECT_EQ(c.grouping.harmonicity_tolerance, 0.06);  // both papers
   EXPECT_EQ(c.grouping.band_min_hz, 90.0);
+  // The shipped grouping takes its F0 candidates from the multi-F0 estimator first.
+  EXPECT_EQ(c.grouping.f0_candidates, F0Candidates::kSalience);
 }
 
 ConfigError error_of(const std::string& yaml) {
@@ -117,6 +136,10 @@ TEST(HarmonicsConfig, BadValuesAreErrorsAtTheirKey) {
             "audition.voicing.hold_back_ms");
   EXPECT_EQ(error_of("audition:\n  separation:\n    half_width_bins: -1\n").key(),
             "audition.separation.half_width_bins");
+  EXPECT_EQ(error_of("audition:\n  harmonics:\n    f0_candidates: combs\n").key(),
+            "audition.harmonics.f0_candidates");
+  EXPECT_EQ(error_of("audition:\n  harmonics:\n    salience:\n      cancellation: 1.5\n").key(),
+            "audition.harmonics.salience.cancellation");
 }
 
 TEST(HarmonicsConfig, StructsBuiltInCodeAreValidatedToo) {
@@ -125,6 +148,9 @@ TEST(HarmonicsConfig, StructsBuiltInCodeAreValidatedToo) {
   EXPECT_THROW(validate(c), std::invalid_argument);
   c = HarmonicsConfig{};
   c.grouping.max_harmonic_number = 2;  // below min_harmonics = 3
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = HarmonicsConfig{};
+  c.grouping.salience.tau_step_samples = 0.0;
   EXPECT_THROW(validate(c), std::invalid_argument);
 }
 

@@ -16,11 +16,13 @@
 // frequencies, frames = how many were summed.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "sigtrack/audition/evidence.hpp"
 #include "sigtrack/audition/harmonics.hpp"
 #include "sigtrack/audition/harmonics_config.hpp"
+#include "sigtrack/audition/multi_f0.hpp"
 #include "sigtrack/audition/peaks.hpp"
 #include "sigtrack/clock/clock.hpp"
 
@@ -77,6 +79,7 @@ class HarmonicTracker {
   F0TrackUpdate update_track(Track& track, const HarmonicGroup& group, const PeakFrame& frame);
 
   HarmonicsConfig config_;
+  std::optional<MultiF0Estimator> estimator_;  // f0_candidates: salience
   std::uint64_t window_frames_;
   std::vector<Track> tracks_;
   std::uint64_t next_id_ = 1;

@@ -51,9 +51,12 @@ struct HarmonicGroup {
 };
 
 // Groups one frame's peaks (ascending frequency, as PeakDetector gives them). `prior_f0_hz`
-// are extra candidates. Groups come out in the order they were found (best first).
+// are extra candidates. Groups come out in the order they were found (best first). With
+// config.f0_candidates == kSalience the candidates are `estimates` instead (a MultiF0Estimator's
+// on the same frame), tried in their order, and the priors are not used.
 std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
                                            const GroupingConfig& config,
-                                           std::span<const double> prior_f0_hz = {});
+                                           std::span<const double> prior_f0_hz = {},
+                                           std::span<const F0Estimate> estimates = {});
 
 }  // namespace sigtrack::audition

@@ -3,11 +3,20 @@
 // (issue 4, Processing 3-4). Defaults: the papers' where they give one, ours (with the reason)
 // otherwise. load_harmonics_config() reads them from the `audition` section of config/sound.yaml.
 
+#include "sigtrack/audition/multi_f0.hpp"
 #include "sigtrack/config/config.hpp"
 
 namespace sigtrack::audition {
 
+// Where a frame's F0 candidates come from. kPeaks: every free peak divided by 1..max_subharmonic,
+// the best comb taken greedily (harmonics.hpp). kSalience: the F0s a multi-F0 estimator finds
+// on the frame's spectrum (multi_f0.hpp, Klapuri 2006), in its order; each still collects its
+// peaks and must pass the same tests as a peak comb.
+enum class F0Candidates { kPeaks, kSalience };
+
 struct GroupingConfig {
+  F0Candidates f0_candidates = F0Candidates::kPeaks;
+  SalienceConfig salience;  // kSalience only
   // Both papers: F_n is an overtone of F0 within 0.06, "determined by trial and error"
   // (audition.harmonicity_tolerance), measured to the NEAREST integer (see harmonics.hpp).
   double harmonicity_tolerance = 0.06;
@@ -54,6 +63,8 @@ struct GroupingConfig {
   int max_groups = 4;
   // The band's lower edge (audition.peaks.min_hz): slots below it are not "missing".
   double band_min_hz = 90.0;
+  // Its upper edge (audition.peaks.max_hz): the multi-F0 estimator sums partials up to it.
+  double band_max_hz = 3000.0;
 };
 
 struct TrackingConfig {

@@ -44,6 +44,13 @@ struct PeakFrame {
   clock::Nanos capture_time_ns = 0;  // of the frame's first sample (StftFrame)
   clock::Nanos centre_time_ns = 0;
   std::vector<SpectralPeak> peaks;  // ascending frequency
+  // The ears' mean power above the room's floor, max(P - floor, 0), per bin from
+  // spectrum_first_bin (the band +- the peak neighbourhood): what a multi-F0 estimator reads
+  // (audition/harmonics/multi_f0.hpp). All zero on the first frame, which only teaches the floor.
+  std::vector<float> above_floor_power;
+  int spectrum_first_bin = 0;
+  double bin_hz = 0.0;
+  double sample_rate_hz = 0.0;
 };
 
 class PeakDetector {

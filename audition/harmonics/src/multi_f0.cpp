@@ -1,0 +1,214 @@
+#include "sigtrack/audition/multi_f0.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace sigtrack::audition {
+namespace {
+
+constexpr int kBands = 30;  // Klapuri 2006, §2.1: c_b for b = 0..29 (up to about 5.5 kHz)
+
+double band_centre_hz(int b) { return 229.0 * (std::pow(10.0, (b + 1) / 21.4) - 1.0); }
+
+}  // namespace
+
+void validate(const SalienceConfig& c) {
+  const auto check = [](bool ok, const char* field, const char* what) {
+    if (!ok)
+      throw std::invalid_argument(std::string("audition harmonics config: harmonics.salience.") +
+                                  field + " " + what);
+  };
+  check(c.alpha_hz >= 0.0, "alpha_hz", "must be >= 0");
+  check(c.beta_hz > 0.0, "beta_hz", "must be > 0");
+  check(c.whitening_nu >= 0.0 && c.whitening_nu <= 1.0, "whitening_nu", "must be in [0, 1]");
+  check(c.cancellation >= 0.0 && c.cancellation <= 1.0, "cancellation", "must be in [0, 1]");
+  check(c.polyphony_gamma >= 0.0 && c.polyphony_gamma <= 1.0, "polyphony_gamma",
+        "must be in [0, 1]");
+  check(c.tau_step_samples > 0.0 && c.tau_step_samples <= 4.0, "tau_step_samples",
+        "must be in (0, 4]");
+}
+
+MultiF0Estimator::MultiF0Estimator(double f0_min_hz, double f0_max_hz, double max_hz,
+                                   const SalienceConfig& config)
+    : f0_min_hz_(f0_min_hz), f0_max_hz_(f0_max_hz), max_hz_(max_hz), config_(config) {
+  validate(config);
+  if (!(f0_min_hz > 0.0 && f0_min_hz < f0_max_hz && f0_max_hz < max_hz)) {
+    throw std::invalid_argument(
+        "MultiF0Estimator: need 0 < f0_min_hz < f0_max_hz < the band's upper edge");
+  }
+}
+
+void MultiF0Estimator::whiten(const BandSpectrum& s) {
+  const std::size_t n = s.power.size();
+  whitened_.assign(n, 0.0F);
+  // sigma_b over each triangular band that has bins; gamma_b = sigma_b^(nu - 1).
+  std::vector<double> centre_bin;
+  std::vector<double> gamma;
+  for (int b = 0; b < kBands; ++b) {
+    const double lo = band_centre_hz(b - 1) / s.bin_hz - s.first_bin;
+    const double c = band_centre_hz(b) / s.bin_hz - s.first_bin;
+    const double hi = band_centre_hz(b + 1) / s.bin_hz - s.first_bin;
+    if (c < 0.0 || c > static_cast<double>(n - 1)) continue;
+    double sum = 0.0;
+    double weight = 0.0;
+    const auto k_lo = static_cast<std::size_t>(std::max(0.0, std::ceil(lo)));
+    const auto k_hi = std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor(hi))));
+    for (std::size_t k = k_lo; k <= k_hi; ++k) {
+      const double x = static_cast<double>(k);
+      const double h = x <= c ? (x - lo) / (c - lo) : (hi - x) / (hi - c);
+      if (h <= 0.0) continue;
+      sum += h * static_cast<double>(s.power[k]);
+      weight += h;
+    }
+    if (weight <= 0.0) continue;
+    const double sigma = std::sqrt(sum / weight);
+    centre_bin.push_back(c);
+    gamma.push_back(sigma > 0.0 ? std::pow(sigma, config_.whitening_nu - 1.0) : 0.0);
+  }
+  if (gamma.empty()) return;
+  std::size_t b = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = static_cast<double>(k);
+    while (b + 1 < centre_bin.size() && centre_bin[b + 1] < x) ++b;
+    double g = gamma[b];
+    if (x > centre_bin[b] && b + 1 < centre_bin.size()) {
+      const double t = (x - centre_bin[b]) / (centre_bin[b + 1] - centre_bin[b]);
+      g = (1.0 - t) * gamma[b] + t * gamma[b + 1];
+    }
+    whitened_[k] = static_cast<float>(g * std::sqrt(std::max(0.0F, s.power[k])));
+  }
+}
+
+// The bins kappa(tau, m) and weights g(tau, m) of every candidate tau and harmonic m, made once
+// per spectrum geometry: they depend only on the sample rate, the bin width and the band.
+void MultiF0Estimator::make_tables(std::size_t bins) {
+  if (bins > 65535) {
+    throw std::invalid_argument("MultiF0Estimator: more than 65535 bins in the band");
+  }
+  taus_.clear();
+  f0s_.clear();
+  partials_.clear();
+  first_partial_.clear();
+  const double fs = sample_rate_hz_;
+  const double half = 0.5 * config_.tau_step_samples;
+  const auto last = static_cast<long>(bins) - 1;
+  for (double tau = fs / f0_max_hz_; tau <= fs / f0_min_hz_; tau += config_.tau_step_samples) {
+    taus_.push_back(tau);
+    f0s_.push_back(fs / tau);
+    first_partial_.push_back(partials_.size());
+    const double f0 = fs / tau;
+    for (int m = 1;; ++m) {
+      const double lo_hz = m * fs / (tau + half);
+      if (lo_hz > max_hz_) break;
+      const double hi_hz = m * fs / (tau - half);
+      const long k_lo = std::max(0L, std::lround(lo_hz / bin_hz_) - first_bin_);
+      const long k_hi = std::min(last, std::lround(hi_hz / bin_hz_) - first_bin_);
+      if (k_lo > k_hi) continue;
+      partials_.push_back(
+          {static_cast<std::uint16_t>(k_lo), static_cast<std::uint16_t>(k_hi),
+           static_cast<float>((f0 + config_.alpha_hz) / (m * f0 + config_.beta_hz))});  // Eq. (4)
+    }
+  }
+  first_partial_.push_back(partials_.size());
+  max_width_ = 0;
+  for (const Partial& p : partials_)
+    max_width_ = std::max<std::size_t>(max_width_, p.k_hi - p.k_lo);
+  partial_read_.resize(partials_.size());
+  partial_weight_.resize(partials_.size());
+  for (std::size_t i = 0; i < partials_.size(); ++i) {
+    partial_read_[i] = static_cast<std::uint32_t>((partials_[i].k_hi - partials_[i].k_lo) * bins +
+                                                  partials_[i].k_lo);
+    partial_weight_[i] = partials_[i].weight;
+  }
+  table_bins_ = bins;
+}
+
+// maxima_[w * n + k] = max(residual_[k .. k + w]): each kappa(tau, m) is then one read.
+void MultiF0Estimator::make_window_maxima() {
+  const std::size_t n = residual_.size();
+  maxima_.resize(n * (max_width_ + 1));
+  std::copy(residual_.begin(), residual_.end(), maxima_.begin());
+  for (std::size_t w = 1; w <= max_width_; ++w) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const float previous = maxima_[(w - 1) * n + k];
+      maxima_[w * n + k] = k + w < n ? std::max(previous, residual_[k + w]) : previous;
+    }
+  }
+}
+
+// Eq. (3), Klapuri 2006: the weighted sum of the largest bin near each harmonic of fs / tau.
+float MultiF0Estimator::salience(std::size_t tau_index) const {
+  float s = 0.0F;
+  for (std::size_t i = first_partial_[tau_index]; i < first_partial_[tau_index + 1]; ++i) {
+    s += partial_weight_[i] * maxima_[partial_read_[i]];
+  }
+  return s;
+}
+
+std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum, int max_f0s,
+                                                   double min_separation) {
+  std::vector<F0Estimate> found;
+  if (spectrum.power.empty() || !(spectrum.bin_hz > 0.0) || !(spectrum.sample_rate_hz > 0.0))
+    return found;
+  if (spectrum.sample_rate_hz != sample_rate_hz_ || spectrum.bin_hz != bin_hz_ ||
+      spectrum.first_bin != first_bin_ || spectrum.power.size() != table_bins_) {
+    sample_rate_hz_ = spectrum.sample_rate_hz;
+    bin_hz_ = spectrum.bin_hz;
+    first_bin_ = spectrum.first_bin;
+    make_tables(spectrum.power.size());
+  }
+  whiten(spectrum);
+  residual_ = whitened_;
+  detected_.assign(whitened_.size(), 0.0F);
+  double sum = 0.0;
+  double previous_score = 0.0;
+  for (int j = 1; j <= max_f0s; ++j) {
+    std::size_t best_index = taus_.size();
+    double best = 0.0;
+    make_window_maxima();
+    for (std::size_t t = 0; t < taus_.size(); ++t) {
+      if (!found.empty() && std::any_of(found.begin(), found.end(), [&](const F0Estimate& e) {
+            return std::abs(f0s_[t] - e.f0_hz) < min_separation * e.f0_hz;
+          }))
+        continue;  // a voice's leftover partials: the grouper would drop it as a duplicate
+      const double s = static_cast<double>(salience(t));
+      if (s > best) {
+        best = s;
+        best_index = t;
+      }
+    }
+    if (best_index == taus_.size() || !(best > 0.0)) break;
+    // §2.4: stop when the polyphony score stops growing (gamma 0: only max_f0s stops).
+    const double score = (sum + best) / std::pow(static_cast<double>(j), config_.polyphony_gamma);
+    if (j > 1 && score <= previous_score) break;
+    sum += best;
+    previous_score = score;
+    found.push_back({sample_rate_hz_ / taus_[best_index], best});
+    // §2.3: cancel the found voice's partials (their main lobe, +-1 bin where it falls off from
+    // the partial's largest bin), weighted by g so that a partial two voices share is not
+    // taken whole from the other.
+    const auto last = residual_.size() - 1;
+    for (std::size_t i = first_partial_[best_index]; i < first_partial_[best_index + 1]; ++i) {
+      const Partial& p = partials_[i];
+      std::size_t k_best = p.k_lo;
+      for (std::size_t k = p.k_lo + 1; k <= p.k_hi; ++k) {
+        if (residual_[k] > residual_[k_best]) k_best = k;
+      }
+      const float peak = residual_[k_best];
+      for (std::size_t k = k_best > 0 ? k_best - 1 : 0; k <= std::min(last, k_best + 1); ++k) {
+        detected_[k] += p.weight * std::min(residual_[k], peak);
+      }
+    }
+    for (std::size_t k = 0; k < residual_.size(); ++k) {
+      residual_[k] =
+          std::max(0.0F, whitened_[k] - static_cast<float>(config_.cancellation) * detected_[k]);
+    }
+  }
+  return found;
+}
+
+}  // namespace sigtrack::audition
