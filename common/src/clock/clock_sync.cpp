@@ -401,7 +401,11 @@ bool ClockSyncEstimator::synced_locked(Nanos now_ns) const {
   if (!estimate_.valid) {
     synced_ = false;
   } else {
-    const double uncertainty = estimate_.uncertainty_ms_at(now_ns);
+    // Half the smallest round trip is what no estimator can go below (one-way delays are not
+    // observable): over a link of tens of ms the bars are that much higher, or such a node would
+    // never call itself synced and keep exchanging at the fast rate.
+    const double link_floor_ms = 0.5 * static_cast<double>(estimate_.min_delay_ns) / 1e6;
+    const double uncertainty = estimate_.uncertainty_ms_at(now_ns) - link_floor_ms;
     if (synced_) {
       synced_ = uncertainty <= config_.lost_sync_uncertainty_ms;
     } else {

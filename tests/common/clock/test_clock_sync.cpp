@@ -164,6 +164,25 @@ TEST_P(ConvergesAfterTenSeconds, WithinOneMillisecondForEverySeed) {
 
 INSTANTIATE_TEST_SUITE_P(Drifts, ConvergesAfterTenSeconds, ::testing::Values(200.0, -200.0, 0.0));
 
+// Over a slow link (30-40 ms each way, a LAN with a loaded hop or a VPN) the uncertainty cannot
+// go below half the smallest round trip, ~30 ms: the estimate is as good as the link allows and
+// says so (synced), and its uncertainty still covers the true error. A link whose round trips
+// vary from 60 to 80 ms but whose estimate has not settled yet (one sample) is not synced.
+TEST(ClockSyncEstimator, SyncedOverASlowLinkOnceAsGoodAsTheLinkAllows) {
+  SimulatedLinkConfig slow;
+  slow.min_one_way_delay_ns = 30 * kMs;
+  slow.max_one_way_delay_ns = 40 * kMs;
+  for (int seed = 1; seed <= 5; ++seed) {
+    SyncRig rig(-3'700'000'000, 200.0, static_cast<std::uint64_t>(seed), slow);
+    rig.run_until(100 * kMs);  // one reply in
+    EXPECT_FALSE(rig.estimator_.synced()) << "seed " << seed;
+    rig.run_until(10 * kS);
+    EXPECT_TRUE(rig.estimator_.synced()) << "seed " << seed;
+    EXPECT_GE(rig.uncertainty_ms(), 30.0) << "seed " << seed;  // the link's floor
+    EXPECT_LE(std::abs(rig.error_ms()), rig.uncertainty_ms()) << "seed " << seed;
+  }
+}
+
 TEST(ClockSyncEstimator, DriftWithinTwentyPpmAfterAMinute) {
   // After 10 s the drift is still loose (bench: p95 58 ppm, it is pinned by the few smallest
   // delays at both ends of a short window); after 60 s the bench's worst case is 4.7 ppm, so

@@ -19,11 +19,14 @@
 //     kScoreMarginMota / kScoreMarginIdf1 is only enforced with SIGTRACK_FAULTS_STRICT_SCORES=1:
 //     today it is not (see below). The association issue's tracking aims are not asserted: the
 //     baseline misses them too.
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "child_process.hpp"
 #include "fault_support.hpp"
@@ -75,7 +78,8 @@ struct RunResult {
   std::string score_text;
   std::string violations;  // the first few, for the failure message
   std::size_t sensor_gaps = 0;
-  std::string per_node;  // clock figures per node
+  std::string per_node;                      // clock figures per node
+  std::vector<std::string> unsynced_at_end;  // nodes whose last status says clock_synced false
 };
 
 double median(std::vector<double> v) {
@@ -188,9 +192,10 @@ class DelayLoss : public ::testing::Test {
     }
     // Clock offsets against the truth (0: one CLOCK_MONOTONIC for every namespace), in every
     // status that carries an estimate (uncertainty > 0; the master's own is 0). Under the added
-    // delay the remote nodes never report clock_synced: their uncertainty stays above the
-    // estimator's 2 ms (synced_uncertainty_ms), as it must with ~30 ms of minimum one-way delay
-    // each way (one-way delays are not observable), so the synced flag is counted, not required.
+    // delay the remote nodes' uncertainty stays near 30 ms, as it must with ~30 ms of minimum
+    // one-way delay each way (one-way delays are not observable); clock_synced says the estimate
+    // is as good as the link allows (within synced_uncertainty_ms of half the smallest round
+    // trip), so every node must say it by the end of the run.
     for (const auto* n : {"sound", "face", "stereo", "attention", "motor"}) {
       std::size_t total = 0, synced = 0, estimated = 0;
       std::vector<double> unc;
@@ -214,6 +219,9 @@ class DelayLoss : public ::testing::Test {
                                         s.clock_offset_ms(), s.clock_uncertainty_ms());
         }
       }
+      const auto statuses = bag.events(n, v1::NODE_STATUS);
+      if (statuses.empty() || !as<v1::NodeStatus>(statuses.back()).clock_synced())
+        r.unsynced_at_end.push_back(n);
       r.per_node += fmt::format(
           "    {}: {} statuses, {} synced, {} with an estimate; |offset| max {:.3f} ms, "
           "uncertainty median {:.3f} ms\n",
@@ -299,6 +307,11 @@ TEST_F(DelayLoss, TrackingAndClockSyncSurviveDelayJitterAndOnePercentLoss) {
   for (const auto* n : {"sound", "face", "stereo"}) EXPECT_GT(faulty.events.at(n), 0u) << n;
   EXPECT_EQ(faulty.sensor_gaps, 0u) << "a face or stereo gap over 2 s";
   EXPECT_GT(faulty.synced_statuses, 20u);
+  EXPECT_TRUE(faulty.unsynced_at_end.empty())
+      << "not synced at the end over the slow link: "
+      << fmt::format("{}", fmt::join(faulty.unsynced_at_end, ", ")) << "\n"
+      << faulty.per_node;
+  EXPECT_TRUE(base.unsynced_at_end.empty()) << base.per_node;
   EXPECT_EQ(faulty.offset_violations, 0u) << faulty.violations;
   EXPECT_EQ(base.offset_violations, 0u) << base.violations;
   ASSERT_FALSE(std::isnan(base.mota) || std::isnan(faulty.mota))

@@ -102,9 +102,10 @@ struct ClockSyncConfig {
   Nanos step_threshold_ns = 10 * kNanosPerMilli;
   std::size_t step_confirm_samples = 3;
   // synced() turns true with at least this many samples in the window and the uncertainty now at
-  // most synced_uncertainty_ms, and false again only above lost_sync_uncertainty_ms (hysteresis:
-  // an uncertainty hovering at the threshold must not flap the request rate), after a reset or a
-  // master step.
+  // most synced_uncertainty_ms above half the window's smallest round trip (the link's floor: no
+  // estimate can be better without knowing the one-way delays), and false again only above
+  // lost_sync_uncertainty_ms over that floor (hysteresis: an uncertainty hovering at the
+  // threshold must not flap the request rate), after a reset or a master step.
   std::size_t min_samples_for_sync = 8;
   double synced_uncertainty_ms = 2.0;
   double lost_sync_uncertainty_ms = 5.0;
