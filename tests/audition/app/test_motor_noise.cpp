@@ -161,9 +161,10 @@ double allowed_false_per_10s(const SceneScore& still) {
 class MotorNoise : public ::testing::TestWithParam<Head> {};
 
 // Issue 4, with the ears only (2 channels, the motor's bins and frames suppressed): met today.
-// Pipeline of 2026-12-13, false sources per 10 s while turning / still, MAE turning / still:
-//   KEMAR scenes, sphere model:  4.3 / 20.0,  7.7 / 7.9 deg
-//   sphere scenes, KEMAR model:  0.0 / 1.4,   3.7 / 3.2 deg
+// Pipeline of 2026-12-14 (F0 candidates from the multi-F0 estimator first), false sources per
+// 10 s while turning / still, MAE turning / still:
+//   KEMAR scenes, sphere model:  7.1 / 20.0,  6.6 / 5.6 deg
+//   sphere scenes, KEMAR model:  0.0 / 8.6,   5.2 / 3.9 deg
 TEST_P(MotorNoise, TwoChannelsFalseSourcesAndErrorWithinTwiceTheStillCase) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.still.paper.talkers[0].voiced_blocks, 20U);  // something to score
@@ -171,8 +172,8 @@ TEST_P(MotorNoise, TwoChannelsFalseSourcesAndErrorWithinTwiceTheStillCase) {
   EXPECT_LE(m.two_channels.paper.mae_deg(), 2.0 * m.still.paper.mae_deg());
 }
 
-// Issue 4, 4 channels (NLMS on the inner mics): the error is met today (KEMAR scenes 14.2 deg
-// turning / 7.9 still; sphere scenes 5.7 / 3.2).
+// Issue 4, 4 channels (NLMS on the inner mics): the error is met today (KEMAR scenes 9.1 deg
+// turning / 5.6 still; sphere scenes 5.5 / 3.9).
 TEST_P(MotorNoise, FourChannelsErrorWithinTwiceTheStillCase) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.still.paper.talkers[0].voiced_blocks, 20U);
@@ -180,18 +181,21 @@ TEST_P(MotorNoise, FourChannelsErrorWithinTwiceTheStillCase) {
 }
 
 // Issue 4, 4 channels: NOT MET YET. False sources per 10 s while turning / still: KEMAR scenes
-// 55.7 / 20.0, sphere scenes 8.6 / 1.4 (allowed: 40 and 2.9). On KEMAR scenes 33 of the 39 are
+// 84.3 / 20.0, sphere scenes 24.3 / 8.6 (allowed: 40 and 17.1; with F0 candidates from the peaks
+// alone 55.7 / 20.0 and 8.6 / 1.4: the estimator's extra groups are more of the talker's groups
+// the canceller's residue misplaces). On KEMAR scenes (peaks alone) 33 of the 39 were
 // in voiced blocks with the talker's F0 (175-225 Hz) but placed at +-90 deg or on the wrong
 // side, 8 have the motor whine's 400 Hz (600 Hz at 60 deg/s, turning at 40): the canceller leaves
 // some whine and bends the talker's interaural cues (the inner mics hear the talker too, -20 dB).
-// With 2 channels the same scene gives 4.3 and 0.0. Held by FourChannelsFalseSourcesAtMostToday.
+// With 2 channels the same scenes give 7.1 and 0.0 today. Held by FourChannelsFalseSourcesAtMostToday.
 TEST_P(MotorNoise, DISABLED_FourChannelsFalseSourcesWithinTwiceTheStillCase) {
   const Measured& m = measure(GetParam());
   EXPECT_LE(m.four_channels.paper.false_sources_per_10s(), allowed_false_per_10s(m.still.paper));
 }
 
 // What 4 channels meet today (figures above): at most 4x the still case's false-source rate plus
-// 5 per 10 s (KEMAR scenes 55.7 <= 85, sphere scenes 8.6 <= 10.7).
+// 5 per 10 s (KEMAR scenes 84.3 <= 85, sphere scenes 24.3 <= 39.3; the KEMAR margin is one false
+// source: this is the paper's method with the canceller, not the default).
 TEST_P(MotorNoise, FourChannelsFalseSourcesAtMostToday) {
   const Measured& m = measure(GetParam());
   EXPECT_LE(m.four_channels.paper.false_sources_per_10s(),
@@ -201,12 +205,12 @@ TEST_P(MotorNoise, FourChannelsFalseSourcesAtMostToday) {
 // The default method (harmonic_srp) with the ears only, the issue's criterion. Its comb reads the
 // STFT's bins at the group's harmonics, not only the peaks, so the motor's bins are left out of
 // it as out of the peaks, and the motor's spectrum is kept per 20 deg/s of speed
-// (motor_noise_templates.hpp). Pipeline of 2026-12-14, false sources per 10 s turning / still,
-// MAE turning / still:
-//   KEMAR scenes, sphere model:  1.4 / 4.3,   5.5 / 3.0 deg   met (before: 11.4 / 4.3, 6.5 / 3.0)
-//   sphere scenes, KEMAR model: 10.0 / 0.0,   9.3 / 0.5 deg   NOT MET (before: 30.0, 12.8 deg)
+// (motor_noise_templates.hpp). Pipeline of 2026-12-14 (multi-F0 estimator first), false sources
+// per 10 s turning / still, MAE turning / still:
+//   KEMAR scenes, sphere model:  0.0 / 0.0,   3.8 / 3.6 deg   met (peaks alone: 1.4 / 4.3, 5.5 / 3.0)
+//   sphere scenes, KEMAR model:  8.6 / 0.0,   7.7 / 0.5 deg   NOT MET (peaks alone: 10.0, 9.3 deg)
 // On the sphere scenes the still case is nearly perfect (the KEMAR table on a smooth sphere's
-// sound), so "2 x" leaves no room: 7 groups while turning placed 10-20 deg off, at the motor's
+// sound), so "2 x" leaves no room: 6 groups while turning placed 10-20 deg off, at the motor's
 // apparent direction. Skipped there; held by TwoChannelsDefaultMethodAtMostToday.
 TEST_P(MotorNoise, TwoChannelsDefaultMethodWithinTwiceTheStillCase) {
   const Measured& m = measure(GetParam());
@@ -217,8 +221,8 @@ TEST_P(MotorNoise, TwoChannelsDefaultMethodWithinTwiceTheStillCase) {
 }
 
 // What the default method meets with the ears only today on both (figures above): at most 15
-// false sources per 10 s while turning (today 1.4 and 10.0) and a mean error of at most 12 deg
-// (today 5.5 and 9.3; 30.0 and 12.8 before the motor's bins left the comb).
+// false sources per 10 s while turning (today 0.0 and 8.6) and a mean error of at most 12 deg
+// (today 3.8 and 7.7; 30.0 and 12.8 before the motor's bins left the comb).
 TEST_P(MotorNoise, TwoChannelsDefaultMethodAtMostToday) {
   const Measured& m = measure(GetParam());
   EXPECT_LE(m.two_channels.srp.false_sources_per_10s(), 15.0);
