@@ -187,7 +187,8 @@ TEST_P(MotorNoise, FourChannelsErrorWithinTwiceTheStillCase) {
 // in voiced blocks with the talker's F0 (175-225 Hz) but placed at +-90 deg or on the wrong
 // side, 8 have the motor whine's 400 Hz (600 Hz at 60 deg/s, turning at 40): the canceller leaves
 // some whine and bends the talker's interaural cues (the inner mics hear the talker too, -20 dB).
-// With 2 channels the same scenes give 7.1 and 0.0 today. Held by FourChannelsFalseSourcesAtMostToday.
+// With 2 channels the same scenes give 7.1 and 0.0 today. Held by
+// FourChannelsFalseSourcesAtMostToday.
 TEST_P(MotorNoise, DISABLED_FourChannelsFalseSourcesWithinTwiceTheStillCase) {
   const Measured& m = measure(GetParam());
   EXPECT_LE(m.four_channels.paper.false_sources_per_10s(), allowed_false_per_10s(m.still.paper));
@@ -207,8 +208,9 @@ TEST_P(MotorNoise, FourChannelsFalseSourcesAtMostToday) {
 // it as out of the peaks, and the motor's spectrum is kept per 20 deg/s of speed
 // (motor_noise_templates.hpp). Pipeline of 2026-12-14 (multi-F0 estimator first), false sources
 // per 10 s turning / still, MAE turning / still:
-//   KEMAR scenes, sphere model:  0.0 / 0.0,   3.8 / 3.6 deg   met (peaks alone: 1.4 / 4.3, 5.5 / 3.0)
-//   sphere scenes, KEMAR model:  8.6 / 0.0,   7.7 / 0.5 deg   NOT MET (peaks alone: 10.0, 9.3 deg)
+//   KEMAR scenes, sphere model:  0.0 / 0.0,   3.8 / 3.6 deg   met (peaks alone: 1.4 / 4.3, 5.5
+//   / 3.0) sphere scenes, KEMAR model:  8.6 / 0.0,   7.7 / 0.5 deg   NOT MET (peaks
+//   alone: 10.0, 9.3 deg)
 // On the sphere scenes the still case is nearly perfect (the KEMAR table on a smooth sphere's
 // sound), so "2 x" leaves no room: 6 groups while turning placed 10-20 deg off, at the motor's
 // apparent direction. Skipped there; held by TwoChannelsDefaultMethodAtMostToday.
