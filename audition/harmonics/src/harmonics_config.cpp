@@ -60,6 +60,10 @@ HarmonicsConfig load_harmonics_config(const config::Section& audition) {
     g.f0_min_hz = s->get_in_range<double>("f0_min_hz", g.f0_min_hz, 1.0, 10'000.0);
     g.f0_max_hz = s->get_in_range<double>("f0_max_hz", g.f0_max_hz, 1.0, 10'000.0);
     if (!(g.f0_min_hz < g.f0_max_hz)) throw s->error("f0_max_hz", "must be above f0_min_hz");
+    if (!(g.f0_max_hz < g.band_max_hz)) {
+      throw s->error("f0_max_hz", "must be below peaks.max_hz (" + std::to_string(g.band_max_hz) +
+                                      " Hz): a voice's harmonics must lie in the band");
+    }
     g.min_harmonics = s->get_in_range<int>("min_harmonics", g.min_harmonics, 1, 100);
     g.max_harmonic_number =
         s->get_in_range<int>("max_harmonic_number", g.max_harmonic_number, 1, 1000);

@@ -136,6 +136,9 @@ TEST(HarmonicsConfig, BadValuesAreErrorsAtTheirKey) {
             "audition.voicing.hold_back_ms");
   EXPECT_EQ(error_of("audition:\n  separation:\n    half_width_bins: -1\n").key(),
             "audition.separation.half_width_bins");
+  EXPECT_EQ(
+      error_of("audition:\n  peaks:\n    max_hz: 300\n  harmonics:\n    f0_max_hz: 400\n").key(),
+      "audition.harmonics.f0_max_hz");
   EXPECT_EQ(error_of("audition:\n  harmonics:\n    f0_candidates: combs\n").key(),
             "audition.harmonics.f0_candidates");
   EXPECT_EQ(error_of("audition:\n  harmonics:\n    salience:\n      cancellation: 1.5\n").key(),
