@@ -43,10 +43,7 @@ class Grouper {
       if (static_cast<int>(groups.size()) >= config_.max_groups) break;
       const Collection best = refine(e.f0_hz);
       if (!best.valid) continue;
-      const bool duplicate = std::any_of(groups.begin(), groups.end(), [&](const HarmonicGroup& g) {
-        return std::abs(best.f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
-      });
-      if (duplicate) continue;
+      if (duplicate_of(groups, best.f0_hz)) continue;
       groups.push_back(take(best));
     }
     return groups;
@@ -76,9 +73,7 @@ class Grouper {
         if (c.valid && (!best.valid || better(c, best))) best = c;
       }
       if (!best.valid) break;
-      const bool duplicate = std::any_of(groups.begin(), groups.end(), [&](const HarmonicGroup& g) {
-        return std::abs(best.f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
-      });
+      const bool duplicate = duplicate_of(groups, best.f0_hz);
       HarmonicGroup group = take(best);  // a duplicate's peaks are taken too, and dropped
       if (!duplicate) groups.push_back(std::move(group));
     }
@@ -86,6 +81,13 @@ class Grouper {
   }
 
  private:
+  // Within min_f0_separation of a group found before: that voice's glide, not another voice.
+  bool duplicate_of(const std::vector<HarmonicGroup>& groups, double f0_hz) const {
+    return std::any_of(groups.begin(), groups.end(), [&](const HarmonicGroup& g) {
+      return std::abs(f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
+    });
+  }
+
   static bool better(const Collection& a, const Collection& b) {
     if (a.score != b.score) return a.score > b.score;
     return a.power > b.power;

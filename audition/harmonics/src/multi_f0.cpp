@@ -89,7 +89,6 @@ void MultiF0Estimator::make_tables(std::size_t bins) {
   if (bins > 65535) {
     throw std::invalid_argument("MultiF0Estimator: more than 65535 bins in the band");
   }
-  taus_.clear();
   f0s_.clear();
   partials_.clear();
   first_partial_.clear();
@@ -97,10 +96,9 @@ void MultiF0Estimator::make_tables(std::size_t bins) {
   const double half = 0.5 * config_.tau_step_samples;
   const auto last = static_cast<long>(bins) - 1;
   for (double tau = fs / f0_max_hz_; tau <= fs / f0_min_hz_; tau += config_.tau_step_samples) {
-    taus_.push_back(tau);
-    f0s_.push_back(fs / tau);
-    first_partial_.push_back(partials_.size());
     const double f0 = fs / tau;
+    f0s_.push_back(f0);
+    first_partial_.push_back(partials_.size());
     for (int m = 1;; ++m) {
       const double lo_hz = m * fs / (tau + half);
       if (lo_hz > max_hz_) break;
@@ -109,20 +107,15 @@ void MultiF0Estimator::make_tables(std::size_t bins) {
       const long k_hi = std::min(last, std::lround(hi_hz / bin_hz_) - first_bin_);
       if (k_lo > k_hi) continue;
       partials_.push_back(
-          {static_cast<std::uint16_t>(k_lo), static_cast<std::uint16_t>(k_hi),
+          {static_cast<std::uint16_t>(k_lo), static_cast<std::uint16_t>(k_hi), 0,
            static_cast<float>((f0 + config_.alpha_hz) / (m * f0 + config_.beta_hz))});  // Eq. (4)
     }
   }
   first_partial_.push_back(partials_.size());
   max_width_ = 0;
-  for (const Partial& p : partials_)
+  for (Partial& p : partials_) {
     max_width_ = std::max<std::size_t>(max_width_, p.k_hi - p.k_lo);
-  partial_read_.resize(partials_.size());
-  partial_weight_.resize(partials_.size());
-  for (std::size_t i = 0; i < partials_.size(); ++i) {
-    partial_read_[i] = static_cast<std::uint32_t>((partials_[i].k_hi - partials_[i].k_lo) * bins +
-                                                  partials_[i].k_lo);
-    partial_weight_[i] = partials_[i].weight;
+    p.read = static_cast<std::uint32_t>((p.k_hi - p.k_lo) * bins + p.k_lo);
   }
   table_bins_ = bins;
 }
@@ -144,7 +137,7 @@ void MultiF0Estimator::make_window_maxima() {
 float MultiF0Estimator::salience(std::size_t tau_index) const {
   float s = 0.0F;
   for (std::size_t i = first_partial_[tau_index]; i < first_partial_[tau_index + 1]; ++i) {
-    s += partial_weight_[i] * maxima_[partial_read_[i]];
+    s += partials_[i].weight * maxima_[partials_[i].read];
   }
   return s;
 }
@@ -167,10 +160,10 @@ std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum,
   double sum = 0.0;
   double previous_score = 0.0;
   for (int j = 1; j <= max_f0s; ++j) {
-    std::size_t best_index = taus_.size();
+    std::size_t best_index = f0s_.size();
     double best = 0.0;
     make_window_maxima();
-    for (std::size_t t = 0; t < taus_.size(); ++t) {
+    for (std::size_t t = 0; t < f0s_.size(); ++t) {
       if (!found.empty() && std::any_of(found.begin(), found.end(), [&](const F0Estimate& e) {
             return std::abs(f0s_[t] - e.f0_hz) < min_separation * e.f0_hz;
           }))
@@ -181,13 +174,13 @@ std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum,
         best_index = t;
       }
     }
-    if (best_index == taus_.size() || !(best > 0.0)) break;
+    if (best_index == f0s_.size() || !(best > 0.0)) break;
     // §2.4: stop when the polyphony score stops growing (gamma 0: only max_f0s stops).
     const double score = (sum + best) / std::pow(static_cast<double>(j), config_.polyphony_gamma);
     if (j > 1 && score <= previous_score) break;
     sum += best;
     previous_score = score;
-    found.push_back({sample_rate_hz_ / taus_[best_index], best});
+    found.push_back({f0s_[best_index], best});
     // §2.3: cancel the found voice's partials (their main lobe, +-1 bin where it falls off from
     // the partial's largest bin), weighted by g so that a partial two voices share is not
     // taken whole from the other.

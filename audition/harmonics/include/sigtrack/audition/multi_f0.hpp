@@ -66,14 +66,12 @@ class MultiF0Estimator {
   std::vector<F0Estimate> estimate(const BandSpectrum& spectrum, int max_f0s,
                                    double min_separation = 0.0);
 
-  // The whitened magnitude of the last estimate()'s spectrum (for tests).
-  std::span<const float> whitened() const { return whitened_; }
-
  private:
-  struct Partial {           // 8 bytes: the sweep reads ~20 000 of them per voice and frame
+  struct Partial {           // 12 bytes: the sweep reads ~20 000 of them per voice and frame
     std::uint16_t k_lo = 0;  // kappa(tau, m), bins from the spectrum's first
     std::uint16_t k_hi = 0;
-    float weight = 0.0F;  // g(tau, m)
+    std::uint32_t read = 0;  // maxima_[read] = the largest residual bin in kappa
+    float weight = 0.0F;     // g(tau, m)
   };
   void whiten(const BandSpectrum& spectrum);
   void make_tables(std::size_t bins);
@@ -88,13 +86,9 @@ class MultiF0Estimator {
   double bin_hz_ = 0.0;
   int first_bin_ = 0;
   std::size_t table_bins_ = 0;
-  std::vector<double> taus_;
-  std::vector<double> f0s_;                 // fs / tau
+  std::vector<double> f0s_;                 // fs / tau, per tau of the grid
   std::vector<std::size_t> first_partial_;  // per tau, into partials_ (one more at the end)
   std::vector<Partial> partials_;
-  // The sweep as a sparse dot product: partial i reads maxima_[partial_read_[i]].
-  std::vector<std::uint32_t> partial_read_;
-  std::vector<float> partial_weight_;
   std::size_t max_width_ = 0;  // the widest kappa, in bins - 1
   std::vector<float> maxima_;
   std::vector<float> whitened_;
