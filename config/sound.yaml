@@ -66,6 +66,9 @@ audition:
     max_lowest_harmonic: 3
     min_f0_separation: 0.15
     max_groups: 4
+    # ours: where two or more directions are heard (localization.direction_clusters), the
+    # estimator seeks at most this many F0s in each direction's part of the spectrum
+    max_f0s_per_direction: 2
     # Where the F0 candidates come from: peaks (each free peak / 1..max_subharmonic, the best
     # comb greedily) or salience: first the F0s a multi-F0 estimator finds on the spectrum above
     # the floor (Klapuri 2006, audition/harmonics/multi_f0.hpp), then the peak search on the
@@ -167,6 +170,29 @@ audition:
     gcc_phat:
       min_hz: 90                 # ours: the paper's peak band, so both methods see the same band
       max_hz: 3000
+    # Direction clusters (ours, audition/localization/direction_clusters.hpp): each spectral
+    # peak is steered on its own (the harmonic_srp steered power, one bin) and votes for its
+    # directions; the largest vote sums of the last time_constant_ms, min_separation_deg apart,
+    # with min_share of the first's votes, are the directions heard. With two or more, each peak
+    # belongs to the one it fits by margin better than any other, the multi-F0 estimator runs on
+    # each direction's part of the spectrum, each F0 collects its direction's peaks, and a
+    # track's comb evidence sums only its frames from one direction: two people talking at once
+    # are grouped and located apart. While the body turns the directions move: no split, and
+    # the votes start again when it stops. Ours: measured on the two-talker scenes of
+    # tests/audition/app/test_two_talkers.cpp (audition/README.md).
+    direction_clusters:
+      enabled: true
+      time_constant_ms: 240      # ours: the F0 tracks' evidence window
+      min_separation_deg: 20     # ours: two talkers are >= 40 deg apart in the issue's test
+      min_share: 0.3
+      margin: 0.2                # ours: steered power lies in [-1, 1]
+      max_directions: 3
+      # ours: only peaks below the IPD band's top (ipd.max_hz, paper 2) vote; above it a
+      # partial's phase fits several directions, and one talker's votes made a second direction
+      vote_max_hz: 1500
+      # ours: a peak votes only where a direction's steered power reaches this (1 = the model
+      # exactly); measured 0.8-0.95 (below 0.95 one talker alone made a second direction)
+      vote_min_power: 0.95
     # ours: score(theta) = sum_h w_h s_h(theta) / sum_h w_h over the group's harmonics h, s_h the
     # normalised steered power of the head model's two-ear response at f_h against harmonic h's
     # 2 x 2 spectral matrix summed over the F0 track (evidence_window_ms), w_h = coherence^k.
@@ -187,6 +213,11 @@ audition:
       # a steady partial has one interaural phase over its lobe, so the lobe adds its energy
       # against noise and room, not another direction (0 = the bin alone)
       comb_lobe_bins: 2
+      # ours: where two or more directions are heard (direction_clusters), a comb slot whose lobe
+      # holds a spectral peak that is not this group's harmonic there (another group's, another
+      # direction's, or one off n F0 by more than the harmonicity tolerance) is left out of that
+      # frame: the other voice's partial steers the group to the other talker.
+      comb_skip_foreign_peaks: true
       # Steer the head model's interaural level too (its IID, from the same sphere / SOFA /
       # calibration table; 0 for epipolar and free field), not only its phase: tells the sides
       # apart where few harmonics leave phase-only lobes.

@@ -9,5 +9,6 @@ sigtrack_add_module_part(audition localization
     src/sofa_table.cpp
     src/calibration_file.cpp
     src/localizer.cpp
+    src/direction_clusters.cpp
   DEPS sigtrack::config sigtrack::geometry
   PRIVATE_DEPS Boost::headers PkgConfig::MYSOFA PkgConfig::FFTW3F yaml-cpp)

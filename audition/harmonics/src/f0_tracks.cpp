@@ -28,7 +28,8 @@ std::vector<std::uint64_t> HarmonicTracker::live_track_ids() const {
   return ids;
 }
 
-std::vector<F0TrackUpdate> HarmonicTracker::process(const PeakFrame& frame) {
+std::vector<F0TrackUpdate> HarmonicTracker::process(const PeakFrame& frame,
+                                                    const PeakSources* sources) {
   std::vector<double> priors;
   priors.reserve(tracks_.size());
   for (const Track& t : tracks_) priors.push_back(t.last_f0_hz);
@@ -38,13 +39,17 @@ std::vector<F0TrackUpdate> HarmonicTracker::process(const PeakFrame& frame) {
   const int voices_possible =
       std::min<int>(config_.grouping.max_groups, static_cast<int>(frame.peaks.size()) /
                                                      std::max(1, config_.grouping.min_harmonics));
+  const bool split =
+      sources != nullptr && sources->count() >= 2 && sources->of_peak.size() == frame.peaks.size();
   if (estimator_ && voices_possible > 0) {
-    estimates = estimator_->estimate(
-        {frame.above_floor_power, frame.spectrum_first_bin, frame.bin_hz, frame.sample_rate_hz},
-        voices_possible, config_.grouping.min_f0_separation);
+    estimates = split ? estimate_by_source(frame, *sources, voices_possible)
+                      : estimator_->estimate({frame.above_floor_power, frame.spectrum_first_bin,
+                                              frame.bin_hz, frame.sample_rate_hz},
+                                             voices_possible, config_.grouping.min_f0_separation);
   }
   const std::vector<HarmonicGroup> groups =
-      group_harmonics(frame.peaks, config_.grouping, priors, estimates);
+      group_harmonics(frame.peaks, config_.grouping, priors, estimates,
+                      split ? std::span<const int>(sources->of_peak) : std::span<const int>());
 
   // Continuity: nearest (relative F0) group-track pairs first, each side used once.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
@@ -94,6 +99,49 @@ std::vector<F0TrackUpdate> HarmonicTracker::process(const PeakFrame& frame) {
     updates.push_back(update_track(tracks_[t], groups[g], frame));
   }
   return updates;
+}
+
+std::vector<F0Estimate> HarmonicTracker::estimate_by_source(const PeakFrame& frame,
+                                                            const PeakSources& sources,
+                                                            int voices_possible) {
+  // Each bin within a Hann main lobe (+-2 bins, separation.half_width_bins' reason) of a peak
+  // belongs to its nearest peak; a direction's part of the spectrum leaves out the bins of the
+  // other directions' peaks (two voices' partials a bin apart keep a bin each).
+  constexpr int kLobeBins = 2;
+  const auto bins = static_cast<int>(frame.above_floor_power.size());
+  nearest_peak_.assign(static_cast<std::size_t>(std::max(bins, 0)), -1);
+  std::vector<int> distance(nearest_peak_.size(), kLobeBins + 1);
+  for (std::size_t p = 0; p < frame.peaks.size(); ++p) {
+    const int centre = frame.peaks[p].bin - frame.spectrum_first_bin;
+    for (int k = std::max(0, centre - kLobeBins); k <= std::min(bins - 1, centre + kLobeBins);
+         ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (std::abs(k - centre) < distance[i]) {
+        distance[i] = std::abs(k - centre);
+        nearest_peak_[i] = static_cast<int>(p);
+      }
+    }
+  }
+  std::vector<F0Estimate> all;
+  for (std::size_t s = 0; s < sources.count(); ++s) {
+    masked_power_.assign(frame.above_floor_power.begin(), frame.above_floor_power.end());
+    for (std::size_t k = 0; k < masked_power_.size(); ++k) {
+      if (nearest_peak_[k] < 0) continue;
+      const int of = sources.of_peak[static_cast<std::size_t>(nearest_peak_[k])];
+      if (of >= 0 && static_cast<std::size_t>(of) != s) masked_power_[k] = 0.0F;
+    }
+    std::vector<F0Estimate> found = estimator_->estimate(
+        {masked_power_, frame.spectrum_first_bin, frame.bin_hz, frame.sample_rate_hz},
+        std::min(voices_possible, config_.grouping.max_f0s_per_direction),
+        config_.grouping.min_f0_separation);
+    for (F0Estimate& e : found) e.source = static_cast<int>(s);
+    all.insert(all.end(), found.begin(), found.end());
+  }
+  // The most salient first, whichever direction: the grouping tries them in this order.
+  std::stable_sort(all.begin(), all.end(), [](const F0Estimate& a, const F0Estimate& b) {
+    return a.salience > b.salience;
+  });
+  return all;
 }
 
 F0TrackUpdate HarmonicTracker::update_track(Track& track, const HarmonicGroup& group,

@@ -27,8 +27,10 @@ struct Collection {
 
 class Grouper {
  public:
-  Grouper(std::span<const SpectralPeak> peaks, const GroupingConfig& config)
+  Grouper(std::span<const SpectralPeak> peaks, const GroupingConfig& config,
+          std::span<const int> peak_source)
       : peaks_(peaks),
+        peak_source_(peak_source),
         config_(config),
         free_(peaks.size(), true),
         slot_(static_cast<std::size_t>(config.max_harmonic_number) + 1, -1),
@@ -41,11 +43,13 @@ class Grouper {
     std::vector<HarmonicGroup> groups;
     for (const F0Estimate& e : estimates) {
       if (static_cast<int>(groups.size()) >= config_.max_groups) break;
+      source_ = peak_source_.empty() ? -1 : e.source;
       const Collection best = refine(e.f0_hz);
       if (!best.valid) continue;
       if (duplicate_of(groups, best.f0_hz)) continue;
       groups.push_back(take(best));
     }
+    source_ = -1;
     return groups;
   }
 
@@ -82,10 +86,18 @@ class Grouper {
 
  private:
   // Within min_f0_separation of a group found before: that voice's glide, not another voice.
+  // Two directions may each hold a voice of one F0: only a group of the same source (or of
+  // none) is a duplicate.
   bool duplicate_of(const std::vector<HarmonicGroup>& groups, double f0_hz) const {
     return std::any_of(groups.begin(), groups.end(), [&](const HarmonicGroup& g) {
-      return std::abs(f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
+      const bool same_source = source_ < 0 || g.source < 0 || g.source == source_;
+      return same_source && std::abs(f0_hz - g.f0_hz) < config_.min_f0_separation * g.f0_hz;
     });
+  }
+
+  // Whether peak j may join a group of the current source.
+  bool of_source(std::size_t j) const {
+    return source_ < 0 || peak_source_[j] < 0 || peak_source_[j] == source_;
   }
 
   static bool better(const Collection& a, const Collection& b) {
@@ -133,6 +145,10 @@ class Grouper {
       if (h.number > max_n) break;  // peaks ascend: every later one is above max_n too
       if (h.number < 1 || h.distance > tol) continue;
       const auto n = static_cast<std::size_t>(h.number);
+      if (!of_source(j)) {
+        masked_[n] = true;  // another direction's partial: this voice's may be under it
+        continue;
+      }
       if (!free_[j]) {
         masked_[n] = config_.masked_slots_not_missing;
         continue;
@@ -210,6 +226,7 @@ class Grouper {
     HarmonicGroup group;
     group.f0_hz = c.f0_hz;
     group.score = c.score;
+    group.source = source_;
     double before = 0.0;
     for (std::size_t n = 1; n < slot_.size(); ++n) {
       if (slot_[n] < 0) continue;
@@ -227,6 +244,8 @@ class Grouper {
   }
 
   std::span<const SpectralPeak> peaks_;
+  std::span<const int> peak_source_;  // empty, or per peak
+  int source_ = -1;                   // of the estimate being collected; -1 = any peak
   std::span<const double> priors_;
   const GroupingConfig& config_;
   std::vector<bool> free_;
@@ -249,14 +268,18 @@ NearestHarmonic nearest_harmonic(double ratio) {
 std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
                                            const GroupingConfig& config,
                                            std::span<const double> prior_f0_hz,
-                                           std::span<const F0Estimate> estimates) {
+                                           std::span<const F0Estimate> estimates,
+                                           std::span<const int> peak_source) {
   if (!(config.harmonicity_tolerance > 0.0 && config.harmonicity_tolerance < 0.5) ||
       !(config.f0_min_hz > 0.0 && config.f0_min_hz < config.f0_max_hz) ||
       config.min_harmonics < 1 || config.max_harmonic_number < 1 || config.max_subharmonic < 1 ||
       config.max_groups < 0) {
     throw std::invalid_argument("group_harmonics: bad GroupingConfig (see validate())");
   }
-  Grouper grouper(peaks, config);
+  if (!peak_source.empty() && peak_source.size() != peaks.size()) {
+    throw std::invalid_argument("group_harmonics: one peak source per peak, or none");
+  }
+  Grouper grouper(peaks, config, peak_source);
   if (config.f0_candidates == F0Candidates::kSalience) {
     // The estimator's voices first; then the greedy comb search on the peaks they left, as
     // with kPeaks (a voice the estimator's polyphony test stopped before).

@@ -31,6 +31,7 @@ void validate(const HarmonicsConfig& c) {
   check(g.min_f0_separation >= 0.0 && g.min_f0_separation < 1.0, "harmonics.min_f0_separation",
         "must be in [0, 1)");
   check(g.max_groups >= 0, "harmonics.max_groups", "must be >= 0");
+  check(g.max_f0s_per_direction >= 1, "harmonics.max_f0s_per_direction", "must be >= 1");
   check(g.band_min_hz >= 0.0, "peaks.min_hz", "must be >= 0");
   check(g.band_max_hz > g.f0_max_hz, "peaks.max_hz", "must be above harmonics.f0_max_hz");
   validate(g.salience);
@@ -82,6 +83,8 @@ HarmonicsConfig load_harmonics_config(const config::Section& audition) {
     g.min_f0_separation =
         s->get_in_range<double>("min_f0_separation", g.min_f0_separation, 0.0, 0.999);
     g.max_groups = s->get_in_range<int>("max_groups", g.max_groups, 0, 64);
+    g.max_f0s_per_direction =
+        s->get_in_range<int>("max_f0s_per_direction", g.max_f0s_per_direction, 1, 64);
     g.f0_candidates = s->get_choice("f0_candidates", "peaks", {"peaks", "salience"}) == "salience"
                           ? F0Candidates::kSalience
                           : F0Candidates::kPeaks;

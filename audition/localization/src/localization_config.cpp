@@ -146,6 +146,19 @@ LocalizationConfig load_localization_config(const config::Section& audition) {
         throw gcc->error("max_hz", "must be greater than min_hz");
       }
     }
+    if (const auto dc = loc->optional_section("direction_clusters")) {
+      auto& d = cfg.direction_clusters;
+      d.enabled = dc->get<bool>("enabled", d.enabled);
+      d.time_constant_ms =
+          dc->get_in_range<double>("time_constant_ms", d.time_constant_ms, 1.0, 1e5);
+      d.min_separation_deg =
+          dc->get_in_range<double>("min_separation_deg", d.min_separation_deg, 0.0, 180.0);
+      d.min_share = dc->get_in_range<double>("min_share", d.min_share, 0.0, 1.0);
+      d.margin = dc->get_in_range<double>("margin", d.margin, 0.0, 2.0);
+      d.max_directions = dc->get_in_range<int>("max_directions", d.max_directions, 1, 8);
+      d.vote_max_hz = dc->get_in_range<double>("vote_max_hz", d.vote_max_hz, 1.0, 1e5);
+      d.vote_min_power = dc->get_in_range<double>("vote_min_power", d.vote_min_power, -1.0, 1.0);
+    }
     if (const auto srp = loc->optional_section("harmonic_srp")) {
       auto& h = cfg.harmonic_srp;
       h.min_hz = srp->get_in_range<double>("min_hz", h.min_hz, 0.0, 1e5);
@@ -159,6 +172,8 @@ LocalizationConfig load_localization_config(const config::Section& audition) {
       h.comb = srp->get_choice("evidence", "comb", {"comb", "peaks"}) == "comb";
       h.comb_search_bins = srp->get_in_range<int>("comb_search_bins", h.comb_search_bins, 0, 16);
       h.comb_lobe_bins = srp->get_in_range<int>("comb_lobe_bins", h.comb_lobe_bins, 0, 16);
+      h.comb_skip_foreign_peaks =
+          srp->get<bool>("comb_skip_foreign_peaks", h.comb_skip_foreign_peaks);
       h.interaural_level = srp->get<bool>("interaural_level", h.interaural_level);
       h.onset_lookback_ms =
           srp->get_in_range<double>("onset_lookback_ms", h.onset_lookback_ms, 1.0, 1e4);

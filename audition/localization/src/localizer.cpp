@@ -240,12 +240,8 @@ std::vector<double> HarmonicSrpLocalizer::steered_response(std::span<const Inter
     model_->at_frequency(f, azimuths_, ipd, iid);
     for (std::size_t i = 0; i < na; ++i) {
       if (c.interaural_level && trace > 0.0) {
-        // a^H R a / (|a|^2 tr R) with R = [P_L C; C* P_R], in [0, 1]; mapped to [-1, 1] like the
-        // phase-only cosine (0 = no evidence either way). rho = 10^(IID / 20).
-        const double rho = std::exp(iid[i] * (std::numbers::ln10 / 20.0));
-        const double power =
-            rho * bin.power_left + bin.power_right / rho + 2.0 * cross * std::cos(phase - ipd[i]);
-        score[i] += w * (2.0 * power / ((rho + 1.0 / rho) * trace) - 1.0);
+        score[i] +=
+            w * steered_power(bin.power_left, bin.power_right, cross, phase, ipd[i], iid[i]);
       } else {
         score[i] += w * std::cos(phase - ipd[i]);
       }

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
 
+#include "sigtrack/audition/direction_clusters.hpp"
 #include "sigtrack/audition/f0_tracks.hpp"
 #include "sigtrack/audition/localizer.hpp"
 #include "sigtrack/audition/motor_noise_templates.hpp"
@@ -85,8 +87,17 @@ struct AuditionPipeline::Impl {
   struct CombFrame {
     std::uint64_t frame_index;
     std::vector<InterauralBin> harmonics;
+    double source_azimuth_deg;  // the group's direction cluster; NaN for none
   };
   std::map<std::uint64_t, std::deque<CombFrame>> comb_tracks;
+  // harmonic_srp.comb_skip_foreign_peaks: per bin of the frame, the group (index into the
+  // frame's updates) whose harmonic the peak there is, kUnclaimedPeak, or kNoPeak.
+  static constexpr int kNoPeak = -2;
+  static constexpr int kUnclaimedPeak = -1;
+  std::vector<int> peak_owner;
+  bool skip_foreign = false;  // this frame
+  std::vector<double> peak_hz;
+  std::vector<int> peak_direction;  // per bin: the peak's direction (PeakSources), -1 none
   // The ears' power per bin of the last frames (newest last), for the precedence weight.
   std::deque<std::vector<double>> past_power;
   std::size_t onset_lookback_frames = 1;
@@ -98,6 +109,11 @@ struct AuditionPipeline::Impl {
   };
   std::map<std::uint64_t, std::deque<HeldFrame>> held;
   std::uint64_t hold_back_frames = 0;
+
+  // localization.direction_clusters: where each peak comes from, for the grouping.
+  std::optional<DirectionClusters> clusters;
+  std::vector<InterauralBin> peak_bins;
+  PeakSources peak_sources;
 
   PeakFrame peak_frame;
   std::vector<float> ears;
@@ -126,6 +142,10 @@ struct AuditionPipeline::Impl {
           "or set --audition.sample_rate_hz {})",
           f.sample_rate_hz, config.spectrum.stft.sample_rate_hz, f.sample_rate_hz));
     if (f.channels == 4) canceller.emplace(config.motor_noise.canceller);
+    if (config.localization.direction_clusters.enabled) {
+      clusters.emplace(config.localization.direction_clusters, model,
+                       config.localization.azimuth.azimuths_deg(), stft.frame_period_s());
+    }
     const double hop_s = stft.frame_period_s();
     if (f.channels == 2) {
       MotorNoiseTemplatesConfig t;
@@ -244,14 +264,20 @@ struct AuditionPipeline::Impl {
   // `motor_speed_deg_s`: while the motor runs (2 channels), the body's speed: a comb bin its
   // template explains is left out, as its peaks are (the motor's phase would steer the response
   // to the motor's own apparent direction).
-  std::vector<InterauralBin> comb_bins(const StftFrame& frame, const F0TrackUpdate& u,
+  std::vector<InterauralBin> comb_bins(const StftFrame& frame, const F0TrackUpdate& u, int group,
+                                       const PeakSources* sources,
                                        std::optional<double> motor_speed_deg_s) {
     const auto& c = config.localization.harmonic_srp;
     const double f0 = u.group.f0_hz;
     const double bin_hz = stft.bin_hz();
     const auto l = frame.channel(0);
     const auto r = frame.channel(1);
-    CombFrame now{frame.index, {}};
+    const double source_azimuth_deg =
+        sources != nullptr && u.group.source >= 0 &&
+                static_cast<std::size_t>(u.group.source) < sources->count()
+            ? sources->azimuth_deg[static_cast<std::size_t>(u.group.source)]
+            : std::numeric_limits<double>::quiet_NaN();
+    CombFrame now{frame.index, {}, source_azimuth_deg};
     if (f0 > 0.0) {
       for (int n = 1; n * f0 <= c.max_hz; ++n) {
         const double f = n * f0;
@@ -269,7 +295,8 @@ struct AuditionPipeline::Impl {
         const bool motor_bin =
             best >= 0 && motor_speed_deg_s &&
             motor_templates->explains(best, 0.5 * best_power, *motor_speed_deg_s);
-        if (best >= 0 && f >= c.min_hz && !motor_bin) {
+        if (best >= 0 && f >= c.min_hz && !motor_bin &&
+            !(skip_foreign && foreign_peak_near(best, f, f0, group, u.group.source, frame.bins))) {
           const std::complex<double> xl = l[static_cast<std::size_t>(best)];
           const std::complex<double> xr = r[static_cast<std::size_t>(best)];
           // Precedence: a frame whose harmonic rose over the lookback holds the direct sound.
@@ -302,7 +329,11 @@ struct AuditionPipeline::Impl {
     while (!window.empty() && window.front().frame_index + gcc_window_frames <= frame.index)
       window.pop_front();
     std::vector<InterauralBin> sum;
+    // A track may pass from one talker's voice to another's of nearly the same F0: frames
+    // heard from another direction cluster are not summed into this one's evidence.
+    const double same_place_deg = config.localization.direction_clusters.min_separation_deg;
     for (const CombFrame& cf : window) {
+      if (std::abs(cf.source_azimuth_deg - source_azimuth_deg) > same_place_deg) continue;
       if (sum.size() < cf.harmonics.size()) sum.resize(cf.harmonics.size());
       for (std::size_t i = 0; i < cf.harmonics.size(); ++i) {
         if (cf.harmonics[i].frames > 0) accumulate(sum[i], cf.harmonics[i]);
@@ -310,6 +341,39 @@ struct AuditionPipeline::Impl {
     }
     std::erase_if(sum, [](const InterauralBin& b) { return b.frames == 0; });
     return sum;
+  }
+
+  // Whether the lobe around `bin` holds a peak that is not group `group`'s harmonic at f_hz.
+  bool foreign_peak_near(int bin, double f_hz, double f0_hz, int group, int group_source,
+                         int bins) const {
+    const int lobe = config.localization.harmonic_srp.comb_lobe_bins;
+    const double tolerance_hz = config.harmonics.grouping.harmonicity_tolerance * f0_hz;
+    for (int k = std::max(1, bin - lobe); k <= std::min(bins - 1, bin + lobe); ++k) {
+      const int owner = peak_owner[static_cast<std::size_t>(k)];
+      if (owner == kNoPeak || owner == group) continue;
+      const int direction = peak_direction[static_cast<std::size_t>(k)];
+      if (group_source >= 0 && direction >= 0 && direction != group_source) return true;
+      if (owner >= 0 || std::abs(peak_hz[static_cast<std::size_t>(k)] - f_hz) > tolerance_hz)
+        return true;
+    }
+    return false;
+  }
+
+  void claim_peaks(const StftFrame& frame, const std::vector<F0TrackUpdate>& updates,
+                   const PeakSources* sources) {
+    peak_owner.assign(static_cast<std::size_t>(frame.bins), kNoPeak);
+    peak_hz.assign(static_cast<std::size_t>(frame.bins), 0.0);
+    peak_direction.assign(static_cast<std::size_t>(frame.bins), -1);
+    for (std::size_t i = 0; i < peak_frame.peaks.size(); ++i) {
+      const SpectralPeak& pk = peak_frame.peaks[i];
+      peak_owner[static_cast<std::size_t>(pk.bin)] = kUnclaimedPeak;
+      peak_hz[static_cast<std::size_t>(pk.bin)] = pk.frequency_hz;
+      if (sources != nullptr && sources->count() >= 2)
+        peak_direction[static_cast<std::size_t>(pk.bin)] = sources->of_peak[i];
+    }
+    for (std::size_t g = 0; g < updates.size(); ++g)
+      for (const GroupedPeak& h : updates[g].group.harmonics)
+        peak_owner[static_cast<std::size_t>(h.peak.bin)] = static_cast<int>(g);
   }
 
   void forget_old_comb_tracks(std::uint64_t frame_index) {
@@ -373,7 +437,21 @@ struct AuditionPipeline::Impl {
         suppress_motor_peaks(frame, *motor_speed);
       }
     }
-    const auto updates = tracker.process(peak_frame);
+    const PeakSources* sources = nullptr;
+    // The directions are the body's: while it turns they move, so the votes start again after.
+    if (clusters && moving) clusters->reset();
+    if (clusters && !moving) {
+      peak_bins.resize(peak_frame.peaks.size());
+      for (std::size_t i = 0; i < peak_frame.peaks.size(); ++i) {
+        const SpectralPeak& pk = peak_frame.peaks[i];
+        peak_bins[i] = {pk.frequency_hz, pk.left * std::conj(pk.right), std::norm(pk.left),
+                        std::norm(pk.right), 1};
+      }
+      clusters->update(peak_bins, peak_sources.of_peak);
+      peak_sources.azimuth_deg = clusters->directions_deg();
+      sources = &peak_sources;
+    }
+    const auto updates = tracker.process(peak_frame, sources);
     std::vector<InterauralBin> full_band;
     if (gcc_phat && !updates.empty()) full_band = gcc_bins(frame);
     std::vector<F0TrackUpdate> voiced;
@@ -383,11 +461,17 @@ struct AuditionPipeline::Impl {
     if (comb && config.localization.harmonic_srp.onset_floor < 1.0 && past_power.empty()) {
       past_power.emplace_back(static_cast<std::size_t>(frame.bins), 0.0);
     }
-    for (const auto& u : updates) {
+    // Only where two or more directions are heard (measured: on one talker, skipping slots
+    // leaves a few harmonics that point anywhere).
+    skip_foreign = comb && config.localization.harmonic_srp.comb_skip_foreign_peaks &&
+                   sources != nullptr && sources->count() >= 2;
+    if (skip_foreign) claim_peaks(frame, updates, sources);
+    for (std::size_t g = 0; g < updates.size(); ++g) {
+      const F0TrackUpdate& u = updates[g];
       ++stats.groups;
       // The comb follows every frame of a track, voiced or not yet, as its peak evidence does.
       std::vector<InterauralBin> comb_evidence;
-      if (comb) comb_evidence = comb_bins(frame, u, motor_speed);
+      if (comb) comb_evidence = comb_bins(frame, u, static_cast<int>(g), sources, motor_speed);
       if (!u.voiced) {
         ++stats.rejected_groups;
         if (hold_back_frames > 0) held[u.track_id].push_back({u, moving});

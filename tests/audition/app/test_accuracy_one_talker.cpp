@@ -150,20 +150,25 @@ INSTANTIATE_TEST_SUITE_P(Crossed, OneTalker, ::testing::ValuesIn(all_conditions(
 // The issue's targets are for sig-sound as shipped: the default method, harmonic_srp
 // (config/sound.yaml), asserted below; the paper's Eq. (1)-(3) and GCC-PHAT run on the same WAV
 // beside it. Measured with the pipeline of 2026-12-14 (F0 candidates from the multi-F0
-// estimator first, harmonics.f0_candidates salience); MAE deg, share within +-10 deg and
-// coverage (voiced blocks with any event, the same for the three: one pipeline up to the
-// localizer):
+// estimator first, harmonics.f0_candidates salience; direction clusters on,
+// localization.direction_clusters); MAE deg, share within +-10 deg and coverage (voiced blocks
+// with any event, the same for the three: one pipeline up to the localizer):
 //                     harmonic_srp / paper / GCC-PHAT
 //   KEMAR scenes, sphere model:
 //     RT60 0.1 SNR 20  MAE 3.35 / 2.34 / 2.92, within 94.4 / 94.4 / 92.5 %, coverage 94.4 %
 //     RT60 0.1 SNR 10  MAE 3.35 / 2.36 / 3.20, within 87.3 / 86.9 / 84.6 %, coverage 87.3 %
-//     RT60 0.2 SNR 20  MAE 4.01 / 7.74 / 3.56, within 98.5 / 86.9 / 96.3 %, coverage 98.5 %
-//     RT60 0.2 SNR 10  MAE 4.07 / 8.03 / 3.40, within 89.1 / 77.5 / 89.5 %, coverage 90.3 %
+//     RT60 0.2 SNR 20  MAE 3.99 / 7.56 / 3.57, within 98.1 / 86.5 / 95.9 %, coverage 98.1 %
+//     RT60 0.2 SNR 10  MAE 4.94 / 7.62 / 3.46, within 86.9 / 78.7 / 89.1 %, coverage 89.9 %
 //   sphere scenes, KEMAR model:
 //     RT60 0.1 SNR 20  MAE 3.28 / 4.07 / 3.82, within 97.0 / 97.0 / 95.1 %, coverage 97.0 %
 //     RT60 0.1 SNR 10  MAE 3.46 / 3.90 / 4.46, within 86.5 / 86.1 / 84.6 %, coverage 86.5 %
-//     RT60 0.2 SNR 20  MAE 2.90 / 6.35 / 3.17, within 97.4 / 88.0 / 95.5 %, coverage 97.4 %
-//     RT60 0.2 SNR 10  MAE 3.59 / 5.84 / 3.77, within 83.1 / 78.7 / 83.5 %, coverage 85.0 %
+//     RT60 0.2 SNR 20  MAE 2.85 / 5.88 / 3.19, within 97.4 / 89.5 / 95.5 %, coverage 97.4 %
+//     RT60 0.2 SNR 10  MAE 3.50 / 5.77 / 3.72, within 83.5 / 79.0 / 83.5 %, coverage 85.0 %
+// Without direction clusters (the same day) harmonic_srp was the same in six conditions within
+// 0.1 deg and 0.4 points; at RT60 0.2 s, SNR 10 dB: KEMAR scenes MAE 4.07, within 89.1 %, sphere
+// scenes MAE 3.59, within 83.1 %. The clusters' price is the KEMAR scenes' RT60 0.2 s, SNR 10 dB:
+// a talker at the side, heard through the crossed head model, now and then makes a second
+// direction of its own (0.95 false sources per 10 s there; 0-0.24 elsewhere).
 // With F0 candidates from the peaks alone (f0_candidates peaks, the same day), harmonic_srp's
 // share within +-10 deg was 95.1 / 81.6 / 96.3 / 87.3 % (KEMAR scenes, in the order above) and
 // 96.3 / 83.5 / 95.9 / 82.4 % (sphere scenes): the estimator's groups add events where the
@@ -185,8 +190,8 @@ TEST(OneTalkerShare, AtLeast85PercentOfVoicedBlocksWithin10Degrees) {
 // Issue 4: "better than the baseline in mean absolute error and in the share within +-10 deg, in
 // every condition". Both scored by the same rule on the same WAV, so no tolerance: strictly better.
 // NOT MET in every condition (figures above): the share within +-10 deg is better in 6 of 8
-// (not at RT60 0.2 s, SNR 10 dB: 89.1 against 89.5 % and 83.1 against 83.5 %, one block each), the
-// mean error in 4 of 8 (the four sphere scenes). Where it loses (KEMAR scenes with the sphere
+// (not at RT60 0.2 s, SNR 10 dB: 86.9 against 89.1 %, KEMAR scenes, and 83.5 against 83.5 %,
+// sphere scenes), the mean error in 4 of 8 (the four sphere scenes). Where it loses (KEMAR scenes with the sphere
 // model, by 0.15-0.7 deg), it is the sides: +-80 deg err 5-7 deg where GCC-PHAT errs 0-3,
 // reported at 70-75 deg. harmonic_srp steers the model's interaural level too
 // (interaural_level), and KEMAR's IID is 2-4 dB above the 9 cm sphere's at 0.4-3 kHz (at 80 deg,
@@ -216,7 +221,7 @@ TEST(OneTalkerBaseline, BeatsTheBaselineWhereItDoesToday) {
 }
 
 // The share within +-10 deg alone beats the baseline in every condition but the two at RT60
-// 0.2 s, SNR 10 dB (one block short in each; figures above).
+// 0.2 s, SNR 10 dB (KEMAR scenes 2.2 points short, sphere scenes level; figures above).
 TEST_P(OneTalker, MoreBlocksWithin10DegreesThanTheBaselineButAtRt60Of200MsSnr10Db) {
   const Condition& c = GetParam();
   if (c.rt60_s > 0.15 && c.snr_db < 15.0) GTEST_SKIP() << "not met";
@@ -225,17 +230,18 @@ TEST_P(OneTalker, MoreBlocksWithin10DegreesThanTheBaselineButAtRt60Of200MsSnr10D
 }
 
 // Next to GCC-PHAT, a regression guard at today's level (figures above): at most 3 points fewer
-// blocks within +-10 deg (worst today -0.4, RT60 0.2 s, SNR 10 dB, both heads) and at most
-// 1.25 x its mean error (worst today 1.20 x, KEMAR scenes, RT60 0.2 s, SNR 10 dB).
+// blocks within +-10 deg (worst today -2.2, KEMAR scenes, RT60 0.2 s, SNR 10 dB) and at most
+// 1.5 x its mean error (worst today 1.43 x, the same condition; 1.20 x before the direction
+// clusters, which cost that condition 0.9 deg and gave two talkers 2-18 points, test_two_talkers).
 TEST_P(OneTalker, HarmonicSrpNoWorseThanTheBaselineByMoreThanToday) {
   const Measured& m = measure(GetParam());
   EXPECT_GE(m.srp.share_within(), m.baseline.share_within() - 0.03) << GetParam().name();
-  EXPECT_LE(m.srp.mae_deg(), 1.25 * m.baseline.mae_deg()) << GetParam().name();
+  EXPECT_LE(m.srp.mae_deg(), 1.5 * m.baseline.mae_deg()) << GetParam().name();
 }
 
 // What the share within +-10 deg is at least today in every condition, 5 points under the worst
-// (figures above): harmonic_srp 94.4 % at SNR 20 dB and 83.1 % at 10 dB; the paper's method
-// 86.9 % and 77.5 %.
+// (figures above): harmonic_srp 94.4 % at SNR 20 dB and 83.5 % at 10 dB; the paper's method
+// 86.5 % and 78.7 %.
 TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
   const Measured& m = measure(GetParam());
   const bool snr20 = GetParam().snr_db >= 20.0;
@@ -244,7 +250,7 @@ TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
 }
 
 // Issue 4: mean absolute error <= 5 deg at RT60 0.1 s and <= 8 deg at RT60 0.2 s (SNR 20 dB),
-// for both crossings. Met: 3.35 and 3.28 deg at 0.1 s, 4.01 and 2.90 deg at 0.2 s.
+// for both crossings. Met: 3.35 and 3.28 deg at 0.1 s, 3.99 and 2.85 deg at 0.2 s.
 TEST(OneTalkerMae, AtMost5DegreesAtRt60Of100Ms) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
     EXPECT_LE(measure({h, 0.1, 20.0}).srp.mae_deg(), 5.0) << head_name(h);

@@ -181,7 +181,7 @@ TEST_P(MotorNoise, FourChannelsErrorWithinTwiceTheStillCase) {
 }
 
 // Issue 4, 4 channels: NOT MET YET. False sources per 10 s while turning / still: KEMAR scenes
-// 84.3 / 20.0, sphere scenes 24.3 / 8.6 (allowed: 40 and 17.1; with F0 candidates from the peaks
+// 81.4 / 20.0, sphere scenes 24.3 / 8.6 (allowed: 40 and 17.1; with F0 candidates from the peaks
 // alone 55.7 / 20.0 and 8.6 / 1.4: the estimator's extra groups are more of the talker's groups
 // the canceller's residue misplaces). On KEMAR scenes (peaks alone) 33 of the 39 were
 // in voiced blocks with the talker's F0 (175-225 Hz) but placed at +-90 deg or on the wrong
@@ -195,8 +195,8 @@ TEST_P(MotorNoise, DISABLED_FourChannelsFalseSourcesWithinTwiceTheStillCase) {
 }
 
 // What 4 channels meet today (figures above): at most 4x the still case's false-source rate plus
-// 5 per 10 s (KEMAR scenes 84.3 <= 85, sphere scenes 24.3 <= 39.3; the KEMAR margin is one false
-// source: this is the paper's method with the canceller, not the default).
+// 5 per 10 s (KEMAR scenes 81.4 <= 85, sphere scenes 24.3 <= 39.3; the KEMAR margin is two false
+// sources: this is the paper's method with the canceller, not the default).
 TEST_P(MotorNoise, FourChannelsFalseSourcesAtMostToday) {
   const Measured& m = measure(GetParam());
   EXPECT_LE(m.four_channels.paper.false_sources_per_10s(),

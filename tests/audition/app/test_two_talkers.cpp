@@ -4,11 +4,13 @@
 // 0.2 s (the issue's worst room) at SNR 20 and 10 dB, next to the GCC-PHAT baseline.
 //
 // A talker is "reported" in a block when its one direction (the strongest event nearest to it)
-// lies within +-10 deg, the same window as the one-talker accuracy. One scene per head holds three
-// pairs one after another (a woman's and a man's voice talking at once), 5 s each with 0.7 s of
-// room noise between them.
+// lies within +-10 deg, the same window as the one-talker accuracy. One scene per head and cast
+// holds the cast's pairs one after another, 5 s each with 0.7 s of room noise between them:
+// Allison and Carlo (a woman's and a man's voice; the cast the pipeline was developed on) and
+// four other pairs of DATA.md's voices at other places.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -27,35 +29,83 @@ constexpr const char* kTag = "sound-two";
 constexpr double kPairS = 5.0;
 constexpr double kGapS = 0.7;
 constexpr double kRt60S = 0.2;
-// 60, 60 and 50 deg apart, both sides, front and side (issue: at least 40 deg apart).
-const std::vector<std::pair<double, double>> kPairsDeg = {{-50, 10}, {-10, 50}, {30, 80}};
+
+// Who talks where: a scene per head holds the cast's pairs one after another.
+struct Pair {
+  const char* first_voice;
+  double first_deg;
+  const char* second_voice;
+  double second_deg;
+};
+struct Cast {
+  const char* name;
+  std::vector<Pair> pairs;
+  std::size_t first_prompt, second_prompt, prompt_step;  // prompt numbers: first + step * pair
+  double first_distance_m, second_distance_m;
+  unsigned seed;
+  // harmonic_srp's share of blocks with both reported must stay at least at this (SNR 20 dB,
+  // 10 dB): today's figures less 4-8 blocks of slack (HarmonicSrpErrsLessThanThePaperMethod).
+  double srp_both_at_20db, srp_both_at_10db;
+};
+// The voices the pipeline was developed on: a woman and a man, 60, 60 and 50 deg apart, both
+// sides, front and side (issue: at least 40 deg apart).
+const Cast kAllisonCarlo{"allison-carlo",
+                         {{"en_US_f_Allison", -50, "it_IT_m_Carlo", 10},
+                          {"en_US_f_Allison", -10, "it_IT_m_Carlo", 50},
+                          {"en_US_f_Allison", 30, "it_IT_m_Carlo", 80}},
+                         60,
+                         90,
+                         5,
+                         1.5,
+                         1.8,
+                         70,
+                         0.45,
+                         0.28};
+// The other voices of DATA.md, other prompts and places (two women at once twice, 60-70 deg
+// apart; added after the direction clusters were first measured on the cast above).
+const Cast kOtherPairs{"other-pairs",
+                       {{"fr_CA_f_June", -60, "it_IT_m_Carlo", 0},
+                        {"it_IT_f_Menardi", 20, "ru_RU_f_IvrvoiceRU", 70},
+                        {"it_IT_m_Carlo", -30, "fr_CA_f_June", 30},
+                        {"ru_RU_f_IvrvoiceRU", -80, "en_US_f_Allison", -20}},
+                       200,
+                       230,
+                       7,
+                       1.6,
+                       1.4,
+                       71,
+                       0.36,
+                       0.16};
 
 struct Condition {
   Head head;
   double snr_db;
+  const Cast* cast;
   std::string name() const {
     return std::string(head_name(head)) + " scenes, SNR " +
-           std::to_string(static_cast<int>(snr_db)) + " dB";
+           std::to_string(static_cast<int>(snr_db)) + " dB, " + cast->name;
   }
 };
 void PrintTo(const Condition& c, std::ostream* os) { *os << c.name(); }
 
-const Scene& scene_for(Head head) {
-  static std::map<Head, std::unique_ptr<Scene>> cache;
-  auto& slot = cache[head];
+const Scene& scene_for(Head head, const Cast& cast) {
+  static std::map<std::pair<Head, const Cast*>, std::unique_ptr<Scene>> cache;
+  auto& slot = cache[{head, &cast}];
   if (!slot) {
     SceneSpec spec;
     spec.head = head;
     spec.rt60_s = kRt60S;
-    spec.seed = 70;
-    for (std::size_t i = 0; i < kPairsDeg.size(); ++i) {
+    spec.seed = cast.seed;
+    for (std::size_t i = 0; i < cast.pairs.size(); ++i) {
       const double start = static_cast<double>(i) * (kPairS + kGapS);
-      spec.talkers.push_back(
-          {"en_US_f_Allison", 60 + 5 * i, start, kPairS, kPairsDeg[i].first, 1.5});
-      spec.talkers.push_back(
-          {"it_IT_m_Carlo", 90 + 5 * i, start, kPairS, kPairsDeg[i].second, 1.8});
+      const std::size_t step = cast.prompt_step * i;
+      const Pair& p = cast.pairs[i];
+      spec.talkers.push_back({p.first_voice, cast.first_prompt + step, start, kPairS, p.first_deg,
+                              cast.first_distance_m});
+      spec.talkers.push_back({p.second_voice, cast.second_prompt + step, start, kPairS,
+                              p.second_deg, cast.second_distance_m});
     }
-    spec.duration_s = static_cast<double>(kPairsDeg.size()) * (kPairS + kGapS);
+    spec.duration_s = static_cast<double>(cast.pairs.size()) * (kPairS + kGapS);
     slot = std::make_unique<Scene>(render_scene(spec));
   }
   return *slot;
@@ -67,11 +117,11 @@ struct Measured {
 };
 
 const Measured& measure(const Condition& c) {
-  static std::map<std::pair<Head, double>, Measured> cache;
-  if (auto it = cache.find({c.head, c.snr_db}); it != cache.end()) return it->second;
-  const Scene& scene = scene_for(c.head);
-  const std::string tag =
-      std::string("two-") + head_name(c.head) + "-snr" + std::to_string(static_cast<int>(c.snr_db));
+  static std::map<std::tuple<Head, double, const Cast*>, Measured> cache;
+  if (auto it = cache.find({c.head, c.snr_db, c.cast}); it != cache.end()) return it->second;
+  const Scene& scene = scene_for(c.head, *c.cast);
+  const std::string tag = std::string("two-") + head_name(c.head) + "-snr" +
+                          std::to_string(static_cast<int>(c.snr_db)) + "-" + c.cast->name;
   const auto wav = work_dir(kTag) / (tag + ".wav");
   write_scene_wav(scene, wav, {.snr_db = c.snr_db});
   if (keeping_files()) write_truth(scene, work_dir(kTag) / (tag + ".truth.txt"));
@@ -92,12 +142,12 @@ const Measured& measure(const Condition& c) {
       "baseline / srp, both reported):",
       c.name().c_str(), kRt60S, paper.name().c_str(), m.paper.summary().c_str(), gcc.name().c_str(),
       m.baseline.summary().c_str(), srp.name().c_str(), m.srp.summary().c_str());
-  for (std::size_t i = 0; i < kPairsDeg.size(); ++i) {
+  for (std::size_t i = 0; i < c.cast->pairs.size(); ++i) {
     ScoreOptions only_pair;
     const double start = static_cast<double>(i) * (kPairS + kGapS);
     only_pair.include = [start](double t) { return t >= start && t < start + kPairS + kGapS; };
-    std::printf(" (%+.0f, %+.0f): %.0f %% / %.0f %% / %.0f %%", kPairsDeg[i].first,
-                kPairsDeg[i].second,
+    std::printf(" (%+.0f, %+.0f): %.0f %% / %.0f %% / %.0f %%", c.cast->pairs[i].first_deg,
+                c.cast->pairs[i].second_deg,
                 100.0 * score(scene, runs[0].events, only_pair).share_all_reported(),
                 100.0 * score(scene, runs[1].events, only_pair).share_all_reported(),
                 100.0 * score(scene, runs[2].events, only_pair).share_all_reported());
@@ -119,7 +169,7 @@ const Measured& measure(const Condition& c) {
                                   std::to_string(m.paper.share_all_reported()));
   ::testing::Test::RecordProperty(tag + "-gcc-both",
                                   std::to_string(m.baseline.share_all_reported()));
-  return cache.emplace(std::pair{c.head, c.snr_db}, std::move(m)).first->second;
+  return cache.emplace(std::tuple{c.head, c.snr_db, c.cast}, std::move(m)).first->second;
 }
 
 class TwoTalkers : public ::testing::TestWithParam<Condition> {};
@@ -127,31 +177,30 @@ class TwoTalkers : public ::testing::TestWithParam<Condition> {};
 // Issue 4: "both reported in >= 70 % of cycles where both speak", for sig-sound as shipped (the
 // default method, harmonic_srp). The scene must give the test something to count: the voicing
 // rule finds blocks where both are voiced (over a second of them).
-// NOT MET YET. Pipeline of 2026-12-14 (the floor held within 6 dB of its 1.5 s minimum,
-// noise_floor.cap_above_min_db; F0 candidates from the multi-F0 estimator first,
-// harmonics.f0_candidates salience); harmonic_srp / paper / GCC-PHAT on the same events, of 80
-// blocks where both are voiced:
-//   KEMAR scenes, sphere model:  SNR 20 dB 47.5 / 27.5 / 21.2 %, SNR 10 dB 32.5 / 18.8 / 18.8 %
-//   sphere scenes, KEMAR model:  SNR 20 dB 46.2 / 36.2 / 20.0 %, SNR 10 dB 31.2 / 15.0 / 20.0 %
-// (with F0 candidates from the peaks alone, harmonic_srp 47.5 / 32.5 / 45.0 / 27.5 %; with the
-// estimator's groups only, no peak search after them, 38.8 / 25.0 / 36.2 / 23.8 %: the
-// estimator names the voices' F0 better, test_f0_in_room.cpp, but finds the second voice of
-// a frame less often than the combs; with the floor held at its minimum + 20 dB: harmonic_srp
-// 30.0 / 17.5 / 33.8 / 20.0 %, the floor crept up into the two voices' continuous speech; see
-// noise_floor.hpp).
-// What is left: in a third of the blocks only one group per frame is found. The two voices'
-// F0s are close (both mostly 170-260 Hz; within 15 % of each other in 46 % of those frames, and
-// a group within min_f0_separation of an earlier one is dropped as its glide), and in a room
-// with two voices a frame holds ~80 peaks over 90-3000 Hz (one per ~40 Hz), so a comb of
-// 0.06 F0 windows finds peaks in most of its slots by chance: the stronger voice's leftovers make
-// extra combs at 3/2 or 4/3 of its F0. With no voicing gate at all (min_track_frames 1, no
-// onset or SNR bar) the figures are only 62.5 / 35.0 / 60.0 / 47.5 %: the grouping is the limit.
-// Tried and not shipped: F0 candidates from harmonics 1-6 and a 2-frame gate (+5-10 points, but
-// the paper method's false sources in the 4-channel motor-noise scenes past their guard); a comb
-// score over the frame's chance (1 - d / tolerance per harmonic, less what the frame's peak
-// density gives by chance): 18.8-43.8 % at min_score 1-3, no better. min_f0_separation 0.05-0.08
-// and masked slots move these figures by a few blocks only. Held by BothReportedAtLeastToday
-// and HarmonicSrpErrsLessThanThePaperMethod.
+// NOT MET YET. Pipeline of 2026-12-14 (direction clusters on: the estimator runs on each
+// direction's part of the spectrum, each F0 collects its direction's peaks, a track's comb
+// evidence sums its frames from one direction; localization.direction_clusters), harmonic_srp /
+// paper / GCC-PHAT on the same events, blocks where both are voiced (80 for Allison and Carlo,
+// 94 for the other pairs):
+//   Allison and Carlo, KEMAR scenes, sphere model:  SNR 20 dB 60.0 / 26.2 / 21.2 %,
+//                                                   SNR 10 dB 46.2 / 22.5 / 18.8 %
+//                      sphere scenes, KEMAR model:  SNR 20 dB 52.5 / 33.8 / 20.0 %,
+//                                                   SNR 10 dB 35.0 / 18.8 / 18.8 %
+//   other pairs,       KEMAR scenes, sphere model:  SNR 20 dB 44.7 / 26.6 / 18.1 %,
+//                                                   SNR 10 dB 26.6 / 11.7 / 11.7 %
+//                      sphere scenes, KEMAR model:  SNR 20 dB 51.1 / 38.3 / 17.0 %,
+//                                                   SNR 10 dB 23.4 / 14.9 / 11.7 %
+// Without direction clusters harmonic_srp was 47.5 / 32.5 / 46.2 / 31.2 % (Allison and Carlo)
+// and 37.2 / 24.5 / 33.0 / 19.1 % (other pairs). Where it is still short: a voice beside a
+// louder one (June at -60 deg beside Carlo at 0: 11 % of her blocks within +-10 deg) is heard
+// in few peaks of its own, so its direction gets too few votes for a split, and its harmonics
+// fit the other voice's combs; the grouping then finds one group per frame. Earlier findings
+// (before the clusters): the two voices' F0s are close (Allison and Carlo both mostly
+// 170-260 Hz; within 15 % of each other in 46 % of those frames), a room's two-voice frame
+// holds ~80 peaks over 90-3000 Hz, so a comb of 0.06 F0 windows finds peaks in most of its
+// slots by chance; a voice alone already gives 2-4 groups per frame (its leftovers make combs
+// at 3/2 or 4/3 of its F0). Held by BothReportedAtLeastToday and
+// HarmonicSrpErrsLessThanThePaperMethod.
 TEST_P(TwoTalkers, DISABLED_BothReportedInAtLeast70PercentOfBlocksWhereBothSpeak) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.srp.both_voiced_blocks, 10U);
@@ -160,9 +209,9 @@ TEST_P(TwoTalkers, DISABLED_BothReportedInAtLeast70PercentOfBlocksWhereBothSpeak
 
 // The paper's method (selectable, a secondary guard) at what it meets today (figures above): both
 // talkers are placed within +-10 deg in the same 0.1 s block at least sometimes (>= 5 % at SNR
-// 20 dB, >= 2 % at 10 dB, today 27.5-36.2 and 15.0-18.8 %: a pipeline that gave one group per
+// 20 dB, >= 2 % at 10 dB, today 26.2-38.3 and 11.7-22.5 %: a pipeline that gave one group per
 // frame would score 0), and each talker alone is placed within +-10 deg in at least 8 % of its
-// voiced blocks (today 24-75 %: the woman at -50 deg beside the man at +10 is the worst).
+// voiced blocks (today 17-87 %: June at -60 deg beside Carlo at 0 is the worst).
 TEST_P(TwoTalkers, BothReportedAtLeastToday) {
   const Measured& m = measure(GetParam());
   ASSERT_GE(m.paper.both_voiced_blocks, 10U);
@@ -174,27 +223,38 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
 
 // The harmonic steered response (method harmonic_srp, the default) on the same events, measured
 // with the pipeline of 2026-12-14 (harmonic_srp / paper / GCC-PHAT; MAE deg):
-//   KEMAR scenes, sphere model:  SNR 20 dB MAE 4.6 /  9.7 / 3.8, SNR 10 dB 5.3 / 10.0 / 3.8
-//   sphere scenes, KEMAR model:  SNR 20 dB MAE 4.8 /  8.1 / 2.8, SNR 10 dB 4.9 /  7.8 / 3.5
-// (both reported: figures above). It places the talkers better than Eq. (1)-(3) in every
-// condition (same events, same rule: no tolerance), and both talkers are reported at least at
-// today's level less a few blocks: >= 40 % at SNR 20 dB (today 47.5 and 46.2 %), >= 22 % at
-// 10 dB (today 32.5 and 31.2 %; 80 blocks, so 4 blocks of slack or more).
+//   Allison and Carlo, KEMAR scenes:  SNR 20 dB 5.5 / 10.9 / 3.6, SNR 10 dB 5.3 / 11.2 / 3.9
+//                      sphere scenes: SNR 20 dB 4.6 /  8.3 / 2.9, SNR 10 dB 5.5 /  9.2 / 3.5
+//   other pairs,       KEMAR scenes:  SNR 20 dB 5.2 / 12.4 / 4.7, SNR 10 dB 5.2 / 11.4 / 4.4
+//                      sphere scenes: SNR 20 dB 3.9 /  7.4 / 3.6, SNR 10 dB 4.3 /  8.7 / 4.2
+// (GCC-PHAT's MAE is over the few blocks it places a talker at all; both reported: above). It
+// places the talkers better than Eq. (1)-(3) in every condition (same events, same rule: no
+// tolerance), and both talkers are reported at least at the cast's bar (Cast: today less 4-8
+// blocks).
 TEST_P(TwoTalkers, HarmonicSrpErrsLessThanThePaperMethod) {
   const Measured& m = measure(GetParam());
   EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << GetParam().name();
-  EXPECT_GE(m.srp.share_all_reported(), GetParam().snr_db >= 20.0 ? 0.40 : 0.22)
+  const Cast& cast = *GetParam().cast;
+  EXPECT_GE(m.srp.share_all_reported(),
+            GetParam().snr_db >= 20.0 ? cast.srp_both_at_20db : cast.srp_both_at_10db)
       << GetParam().name();
 }
 
 INSTANTIATE_TEST_SUITE_P(Crossed, TwoTalkers,
-                         ::testing::Values(Condition{Head::kKemar, 20.0},
-                                           Condition{Head::kKemar, 10.0},
-                                           Condition{Head::kSphere, 20.0},
-                                           Condition{Head::kSphere, 10.0}),
+                         ::testing::Values(Condition{Head::kKemar, 20.0, &kAllisonCarlo},
+                                           Condition{Head::kKemar, 10.0, &kAllisonCarlo},
+                                           Condition{Head::kSphere, 20.0, &kAllisonCarlo},
+                                           Condition{Head::kSphere, 10.0, &kAllisonCarlo},
+                                           Condition{Head::kKemar, 20.0, &kOtherPairs},
+                                           Condition{Head::kKemar, 10.0, &kOtherPairs},
+                                           Condition{Head::kSphere, 20.0, &kOtherPairs},
+                                           Condition{Head::kSphere, 10.0, &kOtherPairs}),
                          [](const ::testing::TestParamInfo<Condition>& param_info) {
+                           std::string cast = param_info.param.cast->name;
+                           std::replace(cast.begin(), cast.end(), '-', '_');
                            return std::string(head_name(param_info.param.head)) + "_snr" +
-                                  std::to_string(static_cast<int>(param_info.param.snr_db)) + "dB";
+                                  std::to_string(static_cast<int>(param_info.param.snr_db)) +
+                                  "dB_" + cast;
                          });
 
 }  // namespace

@@ -37,6 +37,7 @@ audition:
     max_lowest_harmonic: 3
     min_f0_separation: 0.15
     max_groups: 4
+    max_f0s_per_direction: 2
     f0_candidates: peaks
     salience:
       alpha_hz: 27
@@ -80,6 +81,7 @@ TEST(HarmonicsConfig, TheProposedBlockHoldsTheDefaultsAndEveryKeyIsRead) {
   EXPECT_EQ(g.max_lowest_harmonic, d.grouping.max_lowest_harmonic);
   EXPECT_EQ(g.min_f0_separation, d.grouping.min_f0_separation);
   EXPECT_EQ(g.max_groups, d.grouping.max_groups);
+  EXPECT_EQ(g.max_f0s_per_direction, d.grouping.max_f0s_per_direction);
   EXPECT_EQ(g.band_max_hz, d.grouping.band_max_hz);
   EXPECT_EQ(g.f0_candidates, d.grouping.f0_candidates);
   EXPECT_EQ(g.salience.alpha_hz, d.grouping.salience.alpha_hz);
@@ -143,6 +145,8 @@ TEST(HarmonicsConfig, BadValuesAreErrorsAtTheirKey) {
             "audition.harmonics.f0_candidates");
   EXPECT_EQ(error_of("audition:\n  harmonics:\n    salience:\n      cancellation: 1.5\n").key(),
             "audition.harmonics.salience.cancellation");
+  EXPECT_EQ(error_of("audition:\n  harmonics:\n    max_f0s_per_direction: 0\n").key(),
+            "audition.harmonics.max_f0s_per_direction");
 }
 
 TEST(HarmonicsConfig, StructsBuiltInCodeAreValidatedToo) {
@@ -154,6 +158,9 @@ TEST(HarmonicsConfig, StructsBuiltInCodeAreValidatedToo) {
   EXPECT_THROW(validate(c), std::invalid_argument);
   c = HarmonicsConfig{};
   c.grouping.salience.tau_step_samples = 0.0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = HarmonicsConfig{};
+  c.grouping.max_f0s_per_direction = 0;
   EXPECT_THROW(validate(c), std::invalid_argument);
 }
 

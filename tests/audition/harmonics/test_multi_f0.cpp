@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "sigtrack/audition/f0_tracks.hpp"
 #include "sigtrack/audition/harmonics.hpp"
 #include "sigtrack/audition/multi_f0.hpp"
 
@@ -157,6 +158,102 @@ TEST(SalienceGrouping, OneVoiceMakesOneGroupAtItsF0) {
     ASSERT_EQ(groups.size(), 1U) << f0;
     EXPECT_NEAR(groups.front().f0_hz, f0, 0.01 * f0);
   }
+}
+
+// Two talkers' voices 7.5 % apart in F0 (200 and 215 Hz), each with harmonics 1-8, peaks in
+// ascending order with each peak's direction (0 or 1, PeakSources::of_peak).
+struct TwoDirections {
+  std::vector<SpectralPeak> peaks;
+  std::vector<int> source;
+  Spectrum spectrum;
+  TwoDirections() {
+    std::vector<std::pair<SpectralPeak, int>> both;
+    for (int n = 1; n <= 8; ++n) {
+      both.emplace_back(peak_at(200.0 * n, 1.0 / n), 0);
+      both.emplace_back(peak_at(215.0 * n, 1.0 / n), 1);
+    }
+    std::sort(both.begin(), both.end(), [](const auto& x, const auto& y) {
+      return x.first.frequency_hz < y.first.frequency_hz;
+    });
+    for (const auto& [p, s] : both) {
+      peaks.push_back(p);
+      source.push_back(s);
+    }
+    spectrum.add_voice(200.0, 1, 8);
+    spectrum.add_voice(215.0, 1, 8);
+  }
+};
+
+TEST(SalienceGrouping, TwoDirectionsHoldTwoVoicesOfNearlyOneF0) {
+  // Without directions the second F0 is within min_f0_separation (15 %) of the first: the
+  // grouper takes it for the first voice's glide and drops it. With each estimate's direction,
+  // each voice is a group of its own direction's peaks.
+  const TwoDirections two;
+  GroupingConfig config;
+  config.f0_candidates = F0Candidates::kSalience;
+  const std::vector<F0Estimate> estimates{{200.5, 2.0, 0}, {214.5, 1.0, 1}};
+  const auto one = group_harmonics(two.peaks, config, {}, estimates);
+  ASSERT_EQ(one.size(), 1U);
+  EXPECT_NEAR(one.front().f0_hz, 200.0, 0.5);
+
+  const auto groups = group_harmonics(two.peaks, config, {}, estimates, two.source);
+  ASSERT_EQ(groups.size(), 2U);
+  for (std::size_t g = 0; g < 2; ++g) {
+    EXPECT_EQ(groups[g].source, static_cast<int>(g));
+    EXPECT_NEAR(groups[g].f0_hz, g == 0 ? 200.0 : 215.0, 0.5);
+    EXPECT_EQ(groups[g].harmonics.size(), 8U);
+  }
+  EXPECT_THROW(group_harmonics(two.peaks, config, {}, estimates, std::vector<int>{0, 1}),
+               std::invalid_argument);  // one direction per peak, or none
+}
+
+TEST(SalienceGrouping, AnEstimateCollectsOnlyItsDirectionsPeaksAndTheUndecided) {
+  // A 200 Hz voice heard from direction 0, and one more peak at 1800 Hz (its 9th harmonic's
+  // place) heard from direction 1: the group leaves it; left undecided (-1), it is taken.
+  std::vector<SpectralPeak> peaks;
+  for (int n = 1; n <= 9; ++n) peaks.push_back(peak_at(200.0 * n, 1.0 / n));
+  std::vector<int> source(9, 0);
+  GroupingConfig config;
+  config.f0_candidates = F0Candidates::kSalience;
+  const std::vector<F0Estimate> estimates{{200.0, 1.0, 0}};
+  source[8] = 1;
+  auto groups = group_harmonics(peaks, config, {}, estimates, source);
+  ASSERT_FALSE(groups.empty());
+  EXPECT_EQ(groups.front().harmonics.size(), 8U);
+  EXPECT_EQ(groups.front().harmonics.back().harmonic_number, 8);
+  source[8] = -1;
+  groups = group_harmonics(peaks, config, {}, estimates, source);
+  ASSERT_FALSE(groups.empty());
+  EXPECT_EQ(groups.front().harmonics.size(), 9U);
+}
+
+TEST(SalienceGrouping, TheTrackerEstimatesEachDirectionApart) {
+  // The same two voices in one frame, through HarmonicTracker, with the peaks' directions:
+  // the estimator runs on each direction's part of the spectrum, and both voices are groups.
+  // (On the whole spectrum, measured: 215 Hz and a 400 Hz comb of 200 Hz's even harmonics.)
+  const TwoDirections two;
+  PeakFrame frame;
+  frame.peaks = two.peaks;
+  frame.above_floor_power = two.spectrum.power;
+  frame.spectrum_first_bin = kFirstBin;
+  frame.bin_hz = kBinHz;
+  frame.sample_rate_hz = kFs;
+  HarmonicsConfig config;
+  config.grouping.f0_candidates = F0Candidates::kSalience;
+  PeakSources sources;
+  sources.of_peak = two.source;
+  sources.azimuth_deg = {-40.0, 30.0};
+  HarmonicTracker split(config, 0.03);
+  const auto updates = split.process(frame, &sources);
+  ASSERT_EQ(updates.size(), 2U);
+  std::vector<std::pair<double, int>> found{{updates[0].group.f0_hz, updates[0].group.source},
+                                            {updates[1].group.f0_hz, updates[1].group.source}};
+  std::sort(found.begin(), found.end());
+  EXPECT_NEAR(found[0].first, 200.0, 1.0);
+  EXPECT_EQ(found[0].second, 0);
+  EXPECT_NEAR(found[1].first, 215.0, 1.0);
+  EXPECT_EQ(found[1].second, 1);
+  EXPECT_NE(updates[0].track_id, updates[1].track_id);
 }
 
 }  // namespace

@@ -9,3 +9,5 @@ sigtrack_add_test(test_audition_localization_accuracy SOURCES test_accuracy.cpp
   DEPS sigtrack::audition_localization sigtrack::sim_audio LABELS unit TIMEOUT 120)
 sigtrack_add_test(test_audition_localization_config SOURCES test_config.cpp
   DEPS sigtrack::audition_localization LABELS unit TIMEOUT 60)
+sigtrack_add_test(test_audition_localization_direction_clusters SOURCES test_direction_clusters.cpp
+  DEPS sigtrack::audition_localization LABELS unit TIMEOUT 60)

@@ -90,7 +90,7 @@ TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
       "    method: harmonic_srp\n"
       "    harmonic_srp: {min_hz: 100, max_hz: 3500, weighting: equal, coherence_exponent: 1,\n"
       "                   evidence: peaks, comb_search_bins: 2, comb_lobe_bins: 3,\n"
-      "                   interaural_level: false}\n");
+      "                   comb_skip_foreign_peaks: true, interaural_level: false}\n");
   const LocalizationConfig cfg = load_localization_config(doc.root().section("audition"));
   doc.check_all_keys_used();
   EXPECT_EQ(cfg.method, LocalizationMethod::kHarmonicSrp);
@@ -101,10 +101,35 @@ TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
   EXPECT_FALSE(cfg.harmonic_srp.comb);
   EXPECT_EQ(cfg.harmonic_srp.comb_search_bins, 2);
   EXPECT_EQ(cfg.harmonic_srp.comb_lobe_bins, 3);
+  EXPECT_TRUE(cfg.harmonic_srp.comb_skip_foreign_peaks);
   EXPECT_FALSE(cfg.harmonic_srp.interaural_level);
   EXPECT_EQ(cfg.max_frequency_hz(), 3500.0);  // the head model's tables must reach it
   const auto bad = config::load_config_string(
       "audition:\n  localization:\n    harmonic_srp: {min_hz: 3000, max_hz: 1000}\n");
+  EXPECT_THROW(load_localization_config(bad.root().section("audition")), config::ConfigError);
+}
+
+TEST(LocalizationConfig, ReadsTheDirectionClusters) {
+  const auto doc = config::load_config_string(
+      "audition:\n"
+      "  localization:\n"
+      "    direction_clusters: {enabled: true, time_constant_ms: 300, min_separation_deg: 25,\n"
+      "                         min_share: 0.4, margin: 0.1, max_directions: 2,\n"
+      "                         vote_max_hz: 1200, vote_min_power: 0.9}\n");
+  const LocalizationConfig cfg = load_localization_config(doc.root().section("audition"));
+  doc.check_all_keys_used();
+  const DirectionClustersConfig& d = cfg.direction_clusters;
+  EXPECT_TRUE(d.enabled);
+  EXPECT_EQ(d.time_constant_ms, 300.0);
+  EXPECT_EQ(d.min_separation_deg, 25.0);
+  EXPECT_EQ(d.min_share, 0.4);
+  EXPECT_EQ(d.margin, 0.1);
+  EXPECT_EQ(d.max_directions, 2);
+  EXPECT_EQ(d.vote_max_hz, 1200.0);
+  EXPECT_EQ(d.vote_min_power, 0.9);
+  EXPECT_FALSE(DirectionClustersConfig{}.enabled);  // a library user asks for it
+  const auto bad = config::load_config_string(
+      "audition:\n  localization:\n    direction_clusters: {min_share: 1.5}\n");
   EXPECT_THROW(load_localization_config(bad.root().section("audition")), config::ConfigError);
 }
 

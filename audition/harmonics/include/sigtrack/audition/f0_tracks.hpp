@@ -52,8 +52,12 @@ class HarmonicTracker {
   HarmonicTracker(const HarmonicsConfig& config, double frame_period_s);
 
   // Groups one frame's peaks and updates the tracks; returns one update per track that had a
-  // group in this frame (voiced or not), in the order of their groups.
-  std::vector<F0TrackUpdate> process(const PeakFrame& frame);
+  // group in this frame (voiced or not), in the order of their groups. With `sources` of two or
+  // more directions (one per peak of `frame`), the estimator runs on each direction's part of
+  // the spectrum (the bins of the other directions' peaks left out), most salient F0 first, and
+  // each F0 collects its direction's peaks (group_harmonics). Tracks still continue by F0 alone:
+  // a direction cluster's label is one frame's, and tying tracks to it broke them (measured).
+  std::vector<F0TrackUpdate> process(const PeakFrame& frame, const PeakSources* sources = nullptr);
 
   // The live tracks' ids (including those in a gap).
   std::vector<std::uint64_t> live_track_ids() const;
@@ -79,7 +83,12 @@ class HarmonicTracker {
   F0TrackUpdate update_track(Track& track, const HarmonicGroup& group, const PeakFrame& frame);
 
   HarmonicsConfig config_;
+  std::vector<F0Estimate> estimate_by_source(const PeakFrame& frame, const PeakSources& sources,
+                                             int voices_possible);
+
   std::optional<MultiF0Estimator> estimator_;  // f0_candidates: salience
+  std::vector<float> masked_power_;            // a source's part of the spectrum
+  std::vector<int> nearest_peak_;              // per bin of the band: a peak's index, or -1
   std::uint64_t window_frames_;
   std::vector<Track> tracks_;
   std::uint64_t next_id_ = 1;

@@ -48,15 +48,29 @@ struct HarmonicGroup {
   double snr_db = 0.0;                 // 10 log10(power / floor_power)
   double rise_db = 0.0;                // 10 log10(power / the same bins' power before)
   double score = 0.0;                  // the grouping score it won with
+  int source = -1;                     // its estimate's direction (PeakSources), -1 for none
+};
+
+// Where each peak of a frame comes from (the pipeline's direction clusters,
+// audition/localization/direction_clusters.hpp), when two or more directions are heard: the
+// estimator runs on each direction's part of the spectrum, and an F0 found there collects only
+// that direction's peaks and the undecided ones.
+struct PeakSources {
+  std::vector<int> of_peak;         // per peak: a direction index, or -1 undecided
+  std::vector<double> azimuth_deg;  // per direction
+  std::size_t count() const { return azimuth_deg.size(); }
 };
 
 // Groups one frame's peaks (ascending frequency, as PeakDetector gives them). `prior_f0_hz`
 // are extra candidates. Groups come out in the order they were found (best first). With
 // config.f0_candidates == kSalience the candidates are `estimates` instead (a MultiF0Estimator's
-// on the same frame), tried in their order, and the priors are not used.
+// on the same frame), tried in their order, and the priors are not used. `peak_source` (empty,
+// or one per peak: PeakSources::of_peak): an estimate with a source collects only that source's
+// peaks and the undecided (-1) ones, and is a duplicate only of an earlier group of its source.
 std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
                                            const GroupingConfig& config,
                                            std::span<const double> prior_f0_hz = {},
-                                           std::span<const F0Estimate> estimates = {});
+                                           std::span<const F0Estimate> estimates = {},
+                                           std::span<const int> peak_source = {});
 
 }  // namespace sigtrack::audition

@@ -61,6 +61,11 @@ struct GroupingConfig {
   double min_f0_separation = 0.15;
   // Ours: at most this many groups (talkers) per frame.
   int max_groups = 4;
+  // Ours: where the frame's peaks come from two or more directions (HarmonicTracker::process
+  // with PeakSources), the estimator looks for at most this many F0s in each direction's part
+  // of the spectrum: one talker, two where a direction holds two (measured alike with more; each
+  // costs a sweep).
+  int max_f0s_per_direction = 2;
   // The band's lower edge (audition.peaks.min_hz): slots below it are not "missing".
   double band_min_hz = 90.0;
   // Its upper edge (audition.peaks.max_hz): the multi-F0 estimator sums partials up to it.
@@ -121,7 +126,7 @@ void validate(const HarmonicsConfig& config);
 // Reads `audition`: harmonicity_tolerance, peaks.min_hz, harmonics.{f0_min_hz, f0_max_hz,
 // min_harmonics, max_harmonic_number, max_subharmonic, missing_harmonic_penalty,
 // masked_slots_not_missing, prior_bonus, prior_tolerance, min_score, max_lowest_harmonic,
-// min_f0_separation, max_groups},
+// min_f0_separation, max_groups, max_f0s_per_direction},
 // tracks.{continuity_tolerance, max_gap_frames, evidence_window_ms}, voicing.{min_track_frames,
 // min_snr_db, onset_min_rise_db, onset_frames, hold_back_ms}, separation.{half_width_bins}. Absent
 // keys keep the defaults. Throws config::ConfigError at the offending key.

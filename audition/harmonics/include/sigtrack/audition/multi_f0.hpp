@@ -45,6 +45,7 @@ struct SalienceConfig {
 struct F0Estimate {
   double f0_hz = 0.0;
   double salience = 0.0;  // s(tau) on the residual it was found in
+  int source = -1;        // the direction (PeakSources) whose part of the spectrum it came from
 };
 
 // The spectrum a frame's F0s are estimated on: power per bin from `first_bin`.

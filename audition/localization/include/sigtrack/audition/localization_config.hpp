@@ -42,6 +42,12 @@ struct HarmonicSrpConfig {
   // a steady partial has one interaural phase across its window's main lobe (Hann: +-2 bins), so
   // the lobe's bins add its energy against the noise and the room, not another direction.
   int comb_lobe_bins = 2;
+  // In a frame where two or more directions are heard (DirectionClustersConfig), a comb slot
+  // whose bins (its lobe) hold a spectral peak that is not this group's harmonic n (another
+  // group's, another direction's, or one off n F0 by more than the harmonicity tolerance) is
+  // left out of that frame: the peak is another voice's partial, and steers the group there.
+  // Not in other frames: on one talker, skipping slots left a few harmonics that point anywhere.
+  bool comb_skip_foreign_peaks = false;
   // Steer the head model's interaural level as well as its phase (the two-ear steering vector
   // a = (10^(IID/40) e^(j IPD/2), 10^(-IID/40) e^(-j IPD/2)) against each harmonic's 2 x 2
   // spectral matrix), or the phase only (the phase transform).
@@ -110,6 +116,26 @@ struct HeadModelConfig {
   std::filesystem::path calibration_path;  // required when kind == kCalibration
 };
 
+// Direction clusters (ours, audition/localization/direction_clusters.hpp): the directions a
+// frame's spectral peaks come from, each peak steered on its own, so that two voices talking at
+// once are grouped apart.
+struct DirectionClustersConfig {
+  bool enabled = false;
+  double time_constant_ms = 240.0;   // the memory of the peaks' votes
+  double min_separation_deg = 20.0;  // two directions closer than this are one
+  double min_share = 0.3;            // another direction needs this share of the first's votes
+  double margin = 0.2;               // a peak's steered power there over at the next direction
+  int max_directions = 3;
+  // Only peaks below this vote (all are labelled): above it a partial's interaural phase fits
+  // several directions, and one talker's votes made a second, steady direction (measured).
+  double vote_max_hz = 1500.0;
+  // A peak votes only if some direction's steered power reaches this (1 = the head model's
+  // interaural phase and level exactly): a partial of one plane wave comes close, a bin two
+  // voices or the room share rarely does. Measured 0.8-0.95: below 0.95 a talker alone made a
+  // second direction often enough for a false source in the turning scene.
+  double vote_min_power = 0.95;
+};
+
 struct LocalizationConfig {
   LocalizationMethod method = LocalizationMethod::kPaper;
   AzimuthGridConfig azimuth;
@@ -121,6 +147,7 @@ struct LocalizationConfig {
   double gcc_phat_min_hz = 90.0;  // ours: the band the paper's peaks come from
   double gcc_phat_max_hz = 3000.0;
   HarmonicSrpConfig harmonic_srp;
+  DirectionClustersConfig direction_clusters;
   HeadModelConfig head;
 
   // The highest frequency any part of the localizer asks a head model about.
