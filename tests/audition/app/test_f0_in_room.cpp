@@ -116,8 +116,9 @@ TEST(F0InRoom, TheMultiF0EstimatorGivesTheTalkersF0MoreOftenThanPeakCombs) {
   for (std::size_t i = 0; i < kVoices.size(); ++i) {
     SCOPED_TRACE(kVoices[i]);
     ASSERT_GE(salience[i].compared, 50);  // the voice was heard and is periodic often enough
-    // Same render, same rule: strictly more often (today 84.6 / 82.4 / 89.7 / 94.2 % against
-    // 82.8 / 75.4 / 84.5 / 89.8 %, the voices in kVoices' order).
+    // Same render, same rule: strictly more often (today 85.5 / 82.4 / 90.0 / 92.5 % against
+    // 82.8 / 75.4 / 84.5 / 89.8 %, the voices in kVoices' order; config/sound.yaml's direction
+    // clusters act on the estimator's F0s only, so they leave the peaks run as it was).
     EXPECT_GT(salience[i].share(), peaks[i].share());
     // And at least the 75 % test_speech.cpp asks of dry speech.
     EXPECT_GE(salience[i].share(), 0.75);
