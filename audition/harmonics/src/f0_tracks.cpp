@@ -110,7 +110,8 @@ std::vector<F0Estimate> HarmonicTracker::estimate_by_source(const PeakFrame& fra
   constexpr int kLobeBins = 2;
   const auto bins = static_cast<int>(frame.above_floor_power.size());
   nearest_peak_.assign(static_cast<std::size_t>(std::max(bins, 0)), -1);
-  std::vector<int> distance(nearest_peak_.size(), kLobeBins + 1);
+  std::vector<int>& distance = nearest_distance_;
+  distance.assign(nearest_peak_.size(), kLobeBins + 1);
   for (std::size_t p = 0; p < frame.peaks.size(); ++p) {
     const int centre = frame.peaks[p].bin - frame.spectrum_first_bin;
     for (int k = std::max(0, centre - kLobeBins); k <= std::min(bins - 1, centre + kLobeBins);

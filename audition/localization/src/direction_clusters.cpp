@@ -71,7 +71,8 @@ void DirectionClusters::update(std::span<const InterauralBin> peaks,
   }
 
   // The directions: the largest smoothed vote sums, min_separation_deg apart.
-  std::vector<double> smooth(na);
+  std::vector<double>& smooth = smooth_;
+  smooth.resize(na);
   for (std::size_t i = 0; i < na; ++i) {
     const double left = i > 0 ? votes_[i - 1] : votes_[i];
     const double right = i + 1 < na ? votes_[i + 1] : votes_[i];
@@ -79,7 +80,8 @@ void DirectionClusters::update(std::span<const InterauralBin> peaks,
   }
   direction_index_.clear();
   directions_deg_.clear();
-  std::vector<bool> excluded(na, false);
+  std::vector<bool>& excluded = excluded_;
+  excluded.assign(na, false);
   double first = 0.0;
   while (static_cast<int>(direction_index_.size()) < config_.max_directions) {
     std::size_t arg = na;
@@ -109,7 +111,8 @@ void DirectionClusters::update(std::span<const InterauralBin> peaks,
   // start (or a turn) hold a few votes, and any stray one is a third of them.
   if (direction_index_.size() < 2 || frames_ < warm_up_frames_) return;
   const std::size_t nd = direction_index_.size();
-  std::vector<double> at_direction(nd);
+  std::vector<double>& at_direction = at_direction_;
+  at_direction.resize(nd);
   for (std::size_t p = 0; p < peaks.size(); ++p) {
     const InterauralBin& b = peaks[p];
     const double cross = std::abs(b.cross);

@@ -89,6 +89,7 @@ class HarmonicTracker {
   std::optional<MultiF0Estimator> estimator_;  // f0_candidates: salience
   std::vector<float> masked_power_;            // a source's part of the spectrum
   std::vector<int> nearest_peak_;              // per bin of the band: a peak's index, or -1
+  std::vector<int> nearest_distance_;          // per bin of the band: bins to that peak
   std::uint64_t window_frames_;
   std::vector<Track> tracks_;
   std::uint64_t next_id_ = 1;

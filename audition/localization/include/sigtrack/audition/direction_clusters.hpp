@@ -35,7 +35,8 @@ class DirectionClusters {
 
   // One frame: one bin per spectral peak (its own X_L conj X_R and powers). Votes, updates the
   // directions and writes each peak's direction index (into directions_deg()) or -1 to
-  // `direction_of_peak` (resized to peaks.size()). With fewer than two directions every peak is -1.
+  // `direction_of_peak` (resized to peaks.size()). With fewer than two directions, or within one
+  // time constant of the start or a reset(), every peak is -1.
   void update(std::span<const InterauralBin> peaks, std::vector<int>& direction_of_peak);
 
   // Forgets the votes and directions (the body turned: they were heard in another frame).
@@ -55,6 +56,10 @@ class DirectionClusters {
   std::vector<int> direction_index_;  // per direction: its azimuth's index
   std::vector<double> directions_deg_;
   std::vector<double> score_;  // peaks x azimuths, this frame
+  // Scratch of update(), kept so that a frame allocates nothing.
+  std::vector<double> smooth_;        // per azimuth
+  std::vector<bool> excluded_;        // per azimuth
+  std::vector<double> at_direction_;  // per direction
   std::vector<double> ipd_, iid_;
 };
 
