@@ -89,6 +89,11 @@ association:
     # Ours: no memory of a departed sound member's F0 (types.hpp): one voice's groups carry F0s
     # 2-4x the voice's on real grouping, so the memory kept the person's next voice stream out.
     voice_memory: false
+    # Ours: a live speaker stream whose association has only dormant located members takes the
+    # live sound stream in its dormant sound member's place (types.hpp): the voice heard now is
+    # the live one. Offline, 43 closed-loop recordings of the bundled scenes: mean MOTA 0.301 ->
+    # 0.345 (up in 29, down in 9); the event-level replays do not change.
+    speaker_follows_live_sound: true
     # Ours: a new track named by the face an ended track carried up to this long ago takes the
     # ended track's id (re-identification of a person who was silent and out of sight; 0: off).
     identity_memory_ms: 60000

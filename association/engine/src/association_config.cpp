@@ -113,6 +113,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     r.publish_joining = ar->get<bool>("publish_joining", r.publish_joining);
     r.merge_coinciding = ar->get<bool>("merge_coinciding", r.merge_coinciding);
     r.voice_memory = ar->get<bool>("voice_memory", r.voice_memory);
+    r.speaker_follows_live_sound =
+        ar->get<bool>("speaker_follows_live_sound", r.speaker_follows_live_sound);
     r.identity_memory_ms =
         ar->get_in_range<double>("identity_memory_ms", r.identity_memory_ms, 0.0, 8.64e7);
     r.identity_min_vote_ratio =

@@ -407,14 +407,36 @@ void Associator::inter_level(Nanos t_ns) {
         return m->label();
     return "";
   };
+  const unsigned sound_bit = modality_bit(Modality::kSound);
   for (const auto& sp : formation_.streams()) {
     if (sp->modality() != Modality::kSpeaker || !sp->confirmed() || !live(*sp, t_ns)) continue;
-    if (types_of(*sp) & modality_bit(Modality::kSound)) continue;  // has its sound already
+    // A speaker stream that has its sound already keeps it, unless every located member of its
+    // association is dormant: then a live sound stream may take the dormant sound member's place.
+    Stream* stale_sound = nullptr;
+    AssociationStream* g = group_of(*sp);
+    if (types_of(*sp) & sound_bit) {
+      if (!settings_.association.speaker_follows_live_sound || g == nullptr) continue;
+      bool located_live = false;
+      for (const auto k : g->members) {
+        Stream* m = formation_.find(k);
+        if (m == nullptr || m->modality() == Modality::kSpeaker) continue;
+        located_live = located_live || live(*m, t_ns);
+        if (m->modality() == Modality::kSound) stale_sound = m;
+      }
+      if (located_live || stale_sound == nullptr) continue;
+    }
+    // With the dormant sound member left out, the types the speaker's association would hold.
+    const unsigned own_types = types_of(*sp) & ~(stale_sound != nullptr ? sound_bit : 0U);
     Stream* best = nullptr;
     Stream* named = nullptr;
     for (const auto& so : formation_.streams()) {
       if (so->modality() != Modality::kSound || !so->confirmed() || !live(*so, t_ns)) continue;
-      if (!may_associate(*sp, *so)) continue;
+      if (so.get() == stale_sound) continue;
+      if (stale_sound == nullptr) {
+        if (!may_associate(*sp, *so)) continue;
+      } else if (so->association() == sp->association() || (own_types & types_of(*so)) != 0) {
+        continue;
+      }
       // Ours: a sound stream already associated with somebody else's face is not this
       // speaker's; one associated with this speaker's face is (higher level, paper 2 §3.5).
       const std::string face = face_name(*so);
@@ -426,7 +448,21 @@ void Associator::inter_level(Nanos t_ns) {
         best = so.get();
     }
     if (named != nullptr) best = named;
-    if (best != nullptr) associate(*sp, *best, t_ns, true);
+    if (best == nullptr) continue;
+    if (stale_sound == nullptr) {
+      associate(*sp, *best, t_ns, true);
+      continue;
+    }
+    // The live sound stream takes the dormant one's place. No location check: the association's
+    // place is the dormant member's, the stale one being replaced. If the rules refuse the new
+    // member (voice memory), the dormant one stays.
+    remove_member(*g, stale_sound->key());
+    if (associate(*sp, *best, t_ns, false)) {
+      ++stats_.speaker_sound_replaced;
+    } else {
+      g->members.push_back(stale_sound->key());
+      stale_sound->set_association(g->key);
+    }
   }
 }
 

@@ -45,6 +45,7 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.formation.position_fit_ms, d.formation.position_fit_ms);
   EXPECT_EQ(s.intake.motor.max_extrapolation_ms, d.intake.motor.max_extrapolation_ms);
   EXPECT_EQ(s.intake.sound_refine_window_deg, d.intake.sound_refine_window_deg);
+  EXPECT_EQ(s.association.speaker_follows_live_sound, d.association.speaker_follows_live_sound);
   // One deliberate difference: the library keeps sound events heard while the motor ran, the
   // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_motor_noise).
   using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
@@ -70,6 +71,22 @@ TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {
   } catch (const config::ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("b.yaml:3"));
     EXPECT_THAT(e.what(), HasSubstr("delay_ms"));
+  }
+}
+
+TEST(AssociationConfig, SpeakerFollowsLiveSoundIsReadAndMustBeABoolean) {
+  auto doc = config::ConfigDocument::from_string(
+      "association:\n  association_rules:\n    speaker_follows_live_sound: false\n", "c.yaml");
+  EXPECT_FALSE(load_association_settings(doc.root().section("association"))
+                   .association.speaker_follows_live_sound);
+  auto bad = config::ConfigDocument::from_string(
+      "association:\n  association_rules:\n    speaker_follows_live_sound: often\n", "d.yaml");
+  try {
+    load_association_settings(bad.root().section("association"));
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("d.yaml:3"));
+    EXPECT_THAT(e.what(), HasSubstr("speaker_follows_live_sound"));
   }
 }
 

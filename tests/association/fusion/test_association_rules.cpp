@@ -134,6 +134,52 @@ TEST(InterLevel, SpeakerWithTheOnlySoundStreamElseTheNearestStartTime) {
   EXPECT_NEAR(a[0].f0_hz(), 200.0, 1e-6);
 }
 
+// Ours (association_rules.speaker_follows_live_sound): a talker's sound stream goes quiet at
+// 1.5 s (dormant from 2.0 s) while their speaker stream goes on, and their voice is heard again
+// from 2.5 s as a new sound stream 70° away (in the closed loop: the first one was the folded
+// front image of a voice behind the ears' axis). With the rule the association takes the live
+// stream in the dormant one's place, keeping its id; without it, it stays at the dormant place
+// beside the live stream. A live face in the association keeps the dormant sound where it is,
+// and so does voice memory (the new stream's 200 Hz is not the association's 110 Hz voice).
+TEST(InterLevel, ALiveSoundStreamTakesTheDormantOnesPlaceBesideALiveSpeaker) {
+  struct Case {
+    bool rule;
+    bool live_face;
+    bool voice_memory;
+    double expected_azimuth_deg;
+  };
+  for (const auto& c : std::vector<Case>{{true, false, false, 30.0},
+                                         {false, false, false, -40.0},
+                                         {true, true, false, -40.0},
+                                         {true, false, true, -40.0}}) {
+    AssociationSettings settings = exact();
+    settings.association.speaker_follows_live_sound = c.rule;
+    settings.association.voice_memory = c.voice_memory;
+    Driver d(settings);
+    d.every(0.0, 1.5, 0.03, [](double t) { return sound(t, -40.0, 110.0); });
+    d.every(0.5, 5.0, 0.2, [](double t) { return speaker(t + 0.004, "mr_a"); });
+    if (c.live_face)
+      d.every(0.0, 5.0, 0.15, [](double t) { return face(t + 0.002, -40.0, 2.0, "mr_a"); });
+    d.every(2.5, 5.0, 0.03, [](double t) { return sound(t + 0.001, 30.0, 200.0); });
+    d.process_until(1.2);
+    auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << c.rule << c.live_face << c.voice_memory;
+    const auto id = a[0].id();
+    d.process_until(3.5);
+    a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << c.rule << c.live_face << c.voice_memory;
+    EXPECT_EQ(a[0].id(), id) << c.rule << c.live_face << c.voice_memory;
+    EXPECT_NEAR(a[0].azimuth_deg(), c.expected_azimuth_deg, 1e-6)
+        << c.rule << c.live_face << c.voice_memory;
+    // Its sound member: the live one (200 Hz) with the rule and no live located member.
+    EXPECT_NEAR(a[0].f0_hz(), c.expected_azimuth_deg > 0.0 ? 200.0 : 110.0, 1e-6)
+        << c.rule << c.live_face << c.voice_memory;
+    EXPECT_EQ(d.engine().stats().association.speaker_sound_replaced,
+              c.expected_azimuth_deg > 0.0 ? 1U : 0U)
+        << c.rule << c.live_face << c.voice_memory;
+  }
+}
+
 // Contradictions: an association stream holding a sound stream takes no second one; one
 // holding no stereo stream takes a stereo stream.
 TEST(Contradiction, AssociatedStreamsOnlyWithoutCommonTypes) {

@@ -229,6 +229,14 @@ struct AssociationRules {
   // real grouping one voice's streams carry F0s 2-4x the voice's, varying from word to word, so
   // the memory kept a person's next sound stream out of their own association (closed loop).
   bool voice_memory = true;
+  // Ours: a live speaker stream whose association holds a sound member but no live located
+  // member (every sound, face and stereo member dormant) takes the live sound stream the
+  // inter-level rule would give an unassociated speaker stream; the dormant sound member leaves.
+  // The voice the speaker stream hears now is the live one: in the closed loop a talker's first
+  // sound stream, at the folded front image of a voice behind the ears' axis, went dormant while
+  // the turn brought their new stream to the right place, and the association stayed at the
+  // stale place for up to 3 s beside it (a false track and a missed person).
+  bool speaker_follows_live_sound = true;
   // Ours (re-identification, standard multi-object tracking practice): a person's face ID names
   // their published track; when a new track is named by a face that an ended track carried up to
   // identity_memory_ms ago, and no live track carries it, the new track takes the ended one's id

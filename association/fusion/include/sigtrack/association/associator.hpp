@@ -67,7 +67,8 @@ struct AssociatorStats {
   std::uint64_t dissolved = 0;
   std::uint64_t refused_contradictions = 0;
   std::uint64_t duplicates_merged = 0;
-  std::uint64_t coinciding_merged = 0;  // association streams of one person merged (ours)
+  std::uint64_t coinciding_merged = 0;       // association streams of one person merged (ours)
+  std::uint64_t speaker_sound_replaced = 0;  // a dormant sound member gave way to a live one (ours)
 };
 
 class Associator {
