@@ -94,6 +94,10 @@ association:
     # the live one. Offline, 43 closed-loop recordings of the bundled scenes: mean MOTA 0.301 ->
     # 0.345 (up in 29, down in 9); the event-level replays do not change.
     speaker_follows_live_sound: true
+    # Ours: when the lower-level rule associates two live streams whose associations both hold a
+    # member of one type, live on one side and dormant on the other, the dormant one leaves
+    # (types.hpp). Offline, the same 43 recordings: mean MOTA 0.345 -> 0.387 (up in 33, down in 4).
+    live_member_replaces_dormant: true
     # Ours: a new track named by the face an ended track carried up to this long ago takes the
     # ended track's id (re-identification of a person who was silent and out of sight; 0: off).
     identity_memory_ms: 60000

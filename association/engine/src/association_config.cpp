@@ -115,6 +115,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     r.voice_memory = ar->get<bool>("voice_memory", r.voice_memory);
     r.speaker_follows_live_sound =
         ar->get<bool>("speaker_follows_live_sound", r.speaker_follows_live_sound);
+    r.live_member_replaces_dormant =
+        ar->get<bool>("live_member_replaces_dormant", r.live_member_replaces_dormant);
     r.identity_memory_ms =
         ar->get_in_range<double>("identity_memory_ms", r.identity_memory_ms, 0.0, 8.64e7);
     r.identity_min_vote_ratio =

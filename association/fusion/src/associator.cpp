@@ -190,6 +190,36 @@ bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location
   return true;
 }
 
+bool Associator::make_room_for(Stream& a, Stream& b, Nanos t_ns) {
+  if (!a.confirmed() || !b.confirmed() || a.ended() || b.ended()) return false;
+  AssociationStream* ga = group_of(a);
+  AssociationStream* gb = group_of(b);
+  if (ga != nullptr && ga == gb) return false;
+  const unsigned common = types_of(a) & types_of(b);
+  if (common == 0) return false;
+  // The member of a type on one side: the association's, or the stream itself.
+  const auto member = [&](AssociationStream* g, Stream& s, Modality m) -> Stream* {
+    if (g != nullptr) return member_of(*g, m);
+    return s.modality() == m ? &s : nullptr;
+  };
+  std::vector<std::pair<AssociationStream*, Stream*>> leaving;
+  for (const Modality m :
+       {Modality::kSound, Modality::kFace, Modality::kStereo, Modality::kSpeaker}) {
+    if ((common & modality_bit(m)) == 0) continue;
+    Stream* in_a = member(ga, a, m);
+    Stream* in_b = member(gb, b, m);
+    if (in_a == nullptr || in_b == nullptr) return false;
+    const bool live_a = live(*in_a, t_ns);
+    if (live_a == live(*in_b, t_ns)) return false;  // two people side by side, or no telling
+    AssociationStream* g = live_a ? gb : ga;
+    Stream* stale = live_a ? in_b : in_a;
+    if (g == nullptr) return false;  // a lone stream is live here (lower level takes live ones)
+    leaving.emplace_back(g, stale);
+  }
+  for (const auto& [g, stale] : leaving) remove_member(*g, stale->key());
+  return true;
+}
+
 void Associator::merge_associations(AssociationStream& ga, AssociationStream& gb) {
   // The older one takes the other's members.
   AssociationStream* keep = ga.start_ns <= gb.start_ns ? &ga : &gb;
@@ -380,7 +410,10 @@ void Associator::lower_level(Nanos t_ns) {
       record_pair(a.key(), b.key(), close);
       if (a.association() != 0 && a.association() == b.association()) continue;
       // "continues for more than 50% of a 1 sec period" (paper 2 §3.5).
-      if (close_fraction(a.key(), b.key()) > rules.min_close_fraction) associate(a, b, t_ns, false);
+      if (!(close_fraction(a.key(), b.key()) > rules.min_close_fraction)) continue;
+      if (rules.live_member_replaces_dormant && !may_associate(a, b) && make_room_for(a, b, t_ns))
+        ++stats_.dormant_replaced;
+      associate(a, b, t_ns, false);
     }
   }
 }

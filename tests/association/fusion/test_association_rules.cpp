@@ -370,6 +370,56 @@ TEST(Ids, AssociationContinuesTheOldestMembersId) {
   ASSERT_NE(find(d.last(), a[0].member_ids(0)), nullptr);
 }
 
+// Ours (association_rules.live_member_replaces_dormant): a face and a sound stream (110 Hz)
+// form an association; the face is occluded at 1.5 s (dormant from 2.0 s) and seen again from
+// 2.5 s as a new face stream of the same person 1 m nearer (outside the 40 cm face gate, so a
+// stream of its own). Within ±10° of the live sound for more than half of 1 s, it takes the
+// dormant face's place by 3.5 s; without the rule the association keeps the dormant face and
+// the new face stays a track of its own. Two live faces never share one association: with the
+// old face seen again too (from 2.5 s), nothing moves.
+TEST(LowerLevel, ALiveStreamTakesADormantMembersPlace) {
+  struct Case {
+    const char* what;
+    bool rule;
+    bool old_face_back;
+    bool replaced;
+  };
+  for (const auto& c : std::vector<Case>{{"replaced", true, false, true},
+                                         {"rule off", false, false, false},
+                                         {"two live faces", true, true, false}}) {
+    AssociationSettings settings = exact();
+    settings.association.live_member_replaces_dormant = c.rule;
+    settings.association.merge_coinciding = false;
+    Driver d(settings);
+    d.every(0.0, 5.0, 0.03, [](double t) { return sound(t, 0.0, 110.0); });
+    d.every(0.0, 1.5, 0.15, [](double t) { return face(t + 0.003, 2.0, 3.0, "mr_a"); });
+    if (c.old_face_back)
+      d.every(2.5, 5.0, 0.15, [](double t) { return face(t + 0.003, 2.0, 3.0, "mr_a"); });
+    d.every(2.5, 5.0, 0.15, [](double t) { return face(t + 0.002, 3.0, 2.0, "mr_a"); });
+    d.process_until(1.4);
+    auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << c.what;
+    const auto id = a[0].id();
+    d.process_until(3.5);
+    a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << c.what;
+    EXPECT_EQ(a[0].id(), id) << c.what;
+    // The association's face member: the new stream (2 m) when replaced, else the first (3 m).
+    const v1::Stream* member_face = nullptr;
+    for (const auto mid : a[0].member_ids())
+      if (const v1::Stream* m = find(d.last(), mid); m != nullptr && m->kind() == v1::STREAM_FACE)
+        member_face = m;
+    ASSERT_NE(member_face, nullptr) << c.what;
+    EXPECT_NEAR(member_face->distance_m(), c.replaced ? 2.0 : 3.0, 0.01) << c.what;
+    EXPECT_EQ(d.engine().stats().association.dormant_replaced > 0, c.replaced) << c.what;
+    // Published tracks: the association, plus the new face on its own when not replaced.
+    std::size_t lone_faces = 0;
+    for (const auto& f : of_kind(d.last(), v1::STREAM_FACE))
+      if (f.association_id() == 0) ++lone_faces;
+    EXPECT_EQ(lone_faces, c.replaced ? 0U : 1U) << c.what;
+  }
+}
+
 // Ours (association_rules.merge_coinciding): one person's two association streams. The first
 // voice stream (F0 380 Hz, a split of the voice) and the stereo object form one from 0 s; the
 // voice stops at 2 s (dormant: it stays a member for 3 s). From 2 s a second voice stream
@@ -378,7 +428,8 @@ TEST(Ids, AssociationContinuesTheOldestMembersId) {
 // more than half of 1 s, they become one, the live sound staying. Not when the first voice is
 // back at 2.7 s, before that (two live voices: two people side by side), nor when the first is
 // all dormant (its stereo object gone too: maybe somebody who left), nor when a face and a
-// speaker name two people, nor with the rule off.
+// speaker name two people, nor with the rule off. (live_member_replaces_dormant is off here: it
+// would let the second voice take the dormant one's place in the first association directly.)
 TEST(Coinciding, OnePersonsTwoAssociationsBecomeOne) {
   struct Case {
     const char* what;
@@ -395,6 +446,7 @@ TEST(Coinciding, OnePersonsTwoAssociationsBecomeOne) {
                                          {"two names", true, false, "mr_b", 5.0, 2}}) {
     AssociationSettings settings = exact();
     settings.association.merge_coinciding = c.rule;
+    settings.association.live_member_replaces_dormant = false;
     Driver d(settings);
     d.every(0.0, 2.0, 0.03, [](double t) { return sound(t, 0.0, 380.0); });
     if (c.first_voice_back) d.every(2.7, 5.0, 0.03, [](double t) { return sound(t, 0.0, 380.0); });

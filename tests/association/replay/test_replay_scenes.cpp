@@ -92,7 +92,9 @@ TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
 // (without the splits 0.945 / 0.972 / 0). The two switches: E's first second, while the body
 // turns to her, a second sound stream on her pulls her association 12° off for 0.4 s. On three
 // other noise draws (sig-scene render --seed 11..13): 0.937 / 0.965 / 2, 0.940 / 0.969 / 0,
-// 0.879 / 0.932 / 3. Held by the bound in kMeasured.
+// 0.888 / 0.881 / 4 (0.879 / 0.932 / 3 before live_member_replaces_dormant: H's voice, heard at
+// its front image beside G, now takes G's dormant sound member's place). Held by the bound in
+// kMeasured.
 TEST(ReplayAim, DISABLED_Paper1FourInTurnMeetsTheAim) {
   expect_aim(scene_score("paper1-four-in-turn"));
 }

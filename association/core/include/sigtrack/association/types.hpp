@@ -237,6 +237,12 @@ struct AssociationRules {
   // the turn brought their new stream to the right place, and the association stayed at the
   // stale place for up to 3 s beside it (a false track and a missed person).
   bool speaker_follows_live_sound = true;
+  // Ours: two live streams that the lower-level rule associates, but whose associations hold a
+  // member of a common type, are associated when that member is dormant on one side and live on
+  // the other: the dormant member leaves (paper 2 §3.5 lets no association hold two of a type).
+  // A person's face seen again after an occlusion, or their voice's next sound stream, beside
+  // the association that still holds the dormant one, was a second track for up to 3 s.
+  bool live_member_replaces_dormant = true;
   // Ours (re-identification, standard multi-object tracking practice): a person's face ID names
   // their published track; when a new track is named by a face that an ended track carried up to
   // identity_memory_ms ago, and no live track carries it, the new track takes the ended one's id

@@ -67,7 +67,9 @@ struct AssociatorStats {
   std::uint64_t dissolved = 0;
   std::uint64_t refused_contradictions = 0;
   std::uint64_t duplicates_merged = 0;
-  std::uint64_t coinciding_merged = 0;       // association streams of one person merged (ours)
+  std::uint64_t coinciding_merged = 0;  // association streams of one person merged (ours)
+  std::uint64_t dormant_replaced =
+      0;  // a dormant member gave way to a live one, lower level (ours)
   std::uint64_t speaker_sound_replaced = 0;  // a dormant sound member gave way to a live one (ours)
 };
 
@@ -121,6 +123,10 @@ class Associator {
   void remove_member(AssociationStream& a, std::uint64_t key);
   void dissolve_if_single(AssociationStream& a);
   bool associate(Stream& a, Stream& b, Nanos t_ns, bool check_location);
+  // Ours (live_member_replaces_dormant): for each type that a's and b's associations both hold,
+  // a dormant member gives way to a live one of that type; false (nothing changed) if a type has
+  // two live or two dormant members.
+  bool make_room_for(Stream& a, Stream& b, Nanos t_ns);
   void merge_duplicates(Nanos t_ns, std::vector<std::uint64_t>& ended);
   void lower_level(Nanos t_ns);
   void higher_level(Nanos t_ns);
