@@ -35,6 +35,10 @@ association:
     max_harmonic_number: 4           # ours: F0s related as n:1 for n <= 4 count as "common F0"
     face_max_distance_m: 0.40        # same face ID within 40 cm ("human motion ... less than 4 m/sec")
     face_id_max_rank: 2              # ours: the stream's ID may be the event's runner-up (an ID error)
+    # Ours: an unrecognised face ("unknown") joins the face stream at its place, and a stream of
+    # unknown faces a named one (types.hpp): sig-face names a face in some frames and not in
+    # others. Offline, 43 closed-loop recordings: mean MOTA 0.387 -> 0.447 (up in 27, down in 1).
+    face_unknown_matches_any: true
     speaker_established_events: 4    # ours: a speaker stream with 4 events keeps to its speaker
     speaker_clear_vote_ratio: 2      # ours: ...unless its best name has < 2x its runner-up's votes
     face_range_tolerance_rel: 0.2    # ours: face gates widen along the line of sight by 20 % of the distance

@@ -50,6 +50,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     f.face_max_distance_m =
         sf->get_in_range<double>("face_max_distance_m", f.face_max_distance_m, 0.0, 100.0);
     f.face_id_max_rank = sf->get_in_range<int>("face_id_max_rank", f.face_id_max_rank, 1, 100);
+    f.face_unknown_matches_any =
+        sf->get<bool>("face_unknown_matches_any", f.face_unknown_matches_any);
     f.speaker_established_events =
         sf->get_in_range<int>("speaker_established_events", f.speaker_established_events, 1, 1000);
     f.speaker_clear_vote_ratio =

@@ -62,6 +62,11 @@ double StreamFormation::mismatch(const Stream& s, const Observation& o) const {
           rank = i;
           break;
         }
+      // An unrecognised face may be anybody's: behind the streams whose ID it has.
+      if (rank < 0 && formation_.face_unknown_matches_any &&
+          ((!o.labels.empty() && o.labels.front().name == kUnknownLabel) ||
+           s.label() == kUnknownLabel))
+        rank = max_rank;
       if (rank < 0) return -1.0;
       const Position p = s.position_at(o.time_ns);
       const Position q{o.azimuth_deg, o.distance_m, o.elevation_deg};

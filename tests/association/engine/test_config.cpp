@@ -46,8 +46,8 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.intake.motor.max_extrapolation_ms, d.intake.motor.max_extrapolation_ms);
   EXPECT_EQ(s.intake.sound_refine_window_deg, d.intake.sound_refine_window_deg);
   EXPECT_EQ(s.association.speaker_follows_live_sound, d.association.speaker_follows_live_sound);
-  EXPECT_EQ(s.association.live_member_replaces_dormant,
-            d.association.live_member_replaces_dormant);
+  EXPECT_EQ(s.association.live_member_replaces_dormant, d.association.live_member_replaces_dormant);
+  EXPECT_EQ(s.formation.face_unknown_matches_any, d.formation.face_unknown_matches_any);
   // One deliberate difference: the library keeps sound events heard while the motor ran, the
   // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_motor_noise).
   using MotorNoiseSound = IntakeSettings::MotorNoiseSound;

@@ -104,6 +104,46 @@ TEST(FaceFormation, AnotherIdStartsAStreamARunnerUpIdJoins) {
   EXPECT_EQ(f.stream(0).events(), 2U);
 }
 
+// Ours (face_unknown_matches_any): an unrecognised face names nobody, so it is no other
+// person's. Frames of one face alternately named mr_a and unknown, and a stream of unknown faces
+// that is named later, make one stream each at their place (within the 40 cm gate); without the
+// rule, every unknown run starts a second stream. An unknown face 41 cm away is another stream
+// either way, and a named face still prefers the stream of its own name.
+TEST(FaceFormation, AnUnknownFaceJoinsTheStreamAtItsPlace) {
+  const auto unknown = [](double t, double az, double d) {
+    Observation o = face(t, az, d, "unknown");
+    o.labels = {{"unknown", 1.0}};
+    return o;
+  };
+  for (const bool rule : {true, false}) {
+    FormationSettings settings;
+    settings.face_unknown_matches_any = rule;
+    Fixture f{settings, {}};  // the formation copies its settings
+    f.connect(face(0.0, 0.0, 2.0, "mr_a"));
+    f.connect(unknown(0.15, 0.5, 2.0));
+    f.connect(face(0.30, 0.0, 2.0, "mr_a"));
+    f.connect(unknown(0.45, 0.5, 2.0));
+    EXPECT_EQ(f.formation.streams().size(), rule ? 1U : 2U) << rule;
+    EXPECT_EQ(f.stream(0).events(), rule ? 4U : 2U) << rule;
+    // A stream of unknown faces (at 40° here) takes a named face at its place.
+    f.connect(unknown(0.0, 40.0, 2.0));
+    const std::size_t before = f.formation.streams().size();
+    f.connect(face(0.15, 40.0, 2.0, "ms_b"));
+    EXPECT_EQ(f.formation.streams().size(), rule ? before : before + 1) << rule;
+  }
+  FormationSettings settings;
+  settings.face_unknown_matches_any = true;
+  Fixture f{settings, {}};
+  f.connect(face(0.0, 0.0, 2.0, "mr_a"));
+  const double az = 0.41 / 2.0 * 180.0 / kPi;
+  f.connect(unknown(0.15, az, 2.0));
+  EXPECT_EQ(f.formation.streams().size(), 2U);
+  // Named mr_a, beside both: the stream of its name (rank 0) wins over the unknown one.
+  f.connect(face(0.30, az / 2.0, 2.0, "mr_a"));
+  EXPECT_EQ(f.stream(0).events(), 2U);
+  EXPECT_EQ(f.stream(1).events(), 1U);
+}
+
 // Face IDs are checked over the whole stream (paper 2 §3.5): a stream started with a wrong ID
 // takes the right one after the later events vote.
 TEST(FaceFormation, IdIsReVotedOverTheStream) {

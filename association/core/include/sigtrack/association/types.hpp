@@ -19,6 +19,8 @@ using Nanos = std::int64_t;
 inline constexpr Nanos ms_to_ns(double ms) { return static_cast<Nanos>(std::llround(ms * 1e6)); }
 inline constexpr double ns_to_ms(Nanos ns) { return static_cast<double>(ns) * 1e-6; }
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The name of an unrecognised face or voice (a face or speaker event that names nobody).
+inline constexpr const char* kUnknownLabel = "unknown";
 
 // The stream types of paper 2 §3.5 (Table 3 gives what each knows of the location).
 enum class Modality : std::uint8_t { kSound = 0, kFace = 1, kSpeaker = 2, kStereo = 3 };
@@ -121,6 +123,12 @@ struct FormationSettings {
   // "Same face ID": the stream's ID is the event's best or, up to this rank, a runner-up (ours: 2
   // lets one identification error join its stream, whose vote then corrects it, paper 2 §3.5).
   int face_id_max_rank = 2;
+  // Ours: an unrecognised face (face ID "unknown") is nobody in particular, not another person:
+  // its event may join any face stream within the 40 cm gate (after the streams whose ID it
+  // has), and a stream of unrecognised faces takes a named face at its place. In the closed loop
+  // sig-face names a face in some frames and not in others; by "same face ID" each run of
+  // unknown frames started a second face stream on one person (a duplicate track).
+  bool face_unknown_matches_any = true;
   // A live speaker stream with fewer events than this takes any speaker event (its first name
   // may be an identification error, corrected by the vote); an established one only its own
   // speaker's (same rank rule as faces), so that a change of speaker starts a new stream (ours).
