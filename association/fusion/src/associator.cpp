@@ -190,7 +190,7 @@ bool Associator::associate(Stream& a, Stream& b, Nanos t_ns, bool check_location
   return true;
 }
 
-bool Associator::make_room_for(Stream& a, Stream& b, Nanos t_ns) {
+bool Associator::make_room_for(const Stream& a, const Stream& b, Nanos t_ns, bool apply) {
   if (!a.confirmed() || !b.confirmed() || a.ended() || b.ended()) return false;
   AssociationStream* ga = group_of(a);
   AssociationStream* gb = group_of(b);
@@ -198,25 +198,25 @@ bool Associator::make_room_for(Stream& a, Stream& b, Nanos t_ns) {
   const unsigned common = types_of(a) & types_of(b);
   if (common == 0) return false;
   // The member of a type on one side: the association's, or the stream itself.
-  const auto member = [&](AssociationStream* g, Stream& s, Modality m) -> Stream* {
+  const auto member = [&](AssociationStream* g, const Stream& s, Modality m) -> const Stream* {
     if (g != nullptr) return member_of(*g, m);
     return s.modality() == m ? &s : nullptr;
   };
-  std::vector<std::pair<AssociationStream*, Stream*>> leaving;
+  std::vector<std::pair<AssociationStream*, std::uint64_t>> leaving;
   for (const Modality m :
        {Modality::kSound, Modality::kFace, Modality::kStereo, Modality::kSpeaker}) {
     if ((common & modality_bit(m)) == 0) continue;
-    Stream* in_a = member(ga, a, m);
-    Stream* in_b = member(gb, b, m);
+    const Stream* in_a = member(ga, a, m);
+    const Stream* in_b = member(gb, b, m);
     if (in_a == nullptr || in_b == nullptr) return false;
     const bool live_a = live(*in_a, t_ns);
     if (live_a == live(*in_b, t_ns)) return false;  // two people side by side, or no telling
     AssociationStream* g = live_a ? gb : ga;
-    Stream* stale = live_a ? in_b : in_a;
     if (g == nullptr) return false;  // a lone stream is live here (lower level takes live ones)
-    leaving.emplace_back(g, stale);
+    leaving.emplace_back(g, (live_a ? in_b : in_a)->key());
   }
-  for (const auto& [g, stale] : leaving) remove_member(*g, stale->key());
+  if (apply)
+    for (const auto& [g, key] : leaving) remove_member(*g, key);
   return true;
 }
 
@@ -411,7 +411,10 @@ void Associator::lower_level(Nanos t_ns) {
       if (a.association() != 0 && a.association() == b.association()) continue;
       // "continues for more than 50% of a 1 sec period" (paper 2 §3.5).
       if (!(close_fraction(a.key(), b.key()) > rules.min_close_fraction)) continue;
-      if (rules.live_member_replaces_dormant && !may_associate(a, b) && make_room_for(a, b, t_ns))
+      // With voice memory, a voice other than the dormant sound member's is refused before
+      // anything moves (associate() would refuse it after).
+      if (rules.live_member_replaces_dormant && !may_associate(a, b) &&
+          (!rules.voice_memory || same_voice_or_unknown(a, b)) && make_room_for(a, b, t_ns, true))
         ++stats_.dormant_replaced;
       associate(a, b, t_ns, false);
     }
@@ -656,7 +659,17 @@ void Associator::update_joining(Nanos t_ns) {
           g != nullptr && g->start_ns > b.start_ns())
         continue;
       if (!close_now(b.key(), m.key())) continue;
-      if (!same_type && (!may_associate(b, m) || !same_voice_or_unknown(b, m))) continue;
+      // Another type: the pair the lower-level rule may associate, directly or by making room
+      // (live_member_replaces_dormant). The same voice: against the members that stay; a dormant
+      // sound member giving way leaves only voice memory to tell.
+      if (!same_type) {
+        const bool direct = may_associate(b, m);
+        if (!direct && !(settings_.association.live_member_replaces_dormant &&
+                         make_room_for(b, m, t_ns, false)))
+          continue;
+        if ((direct || settings_.association.voice_memory) && !same_voice_or_unknown(b, m))
+          continue;
+      }
       const double fraction = close_fraction(b.key(), m.key());
       if (fraction > best_fraction) {
         best = &m;

@@ -400,6 +400,14 @@ TEST(LowerLevel, ALiveStreamTakesADormantMembersPlace) {
     auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
     ASSERT_EQ(a.size(), 1U) << c.what;
     const auto id = a[0].id();
+    // Meanwhile (confirmed at 2.65 s, half of 1 s not yet accumulated) the new face is published
+    // as joining the association when it may take the dormant one's place.
+    d.process_until(2.9);
+    const v1::Stream* new_face = nullptr;
+    for (const auto& f : of_kind(d.last(), v1::STREAM_FACE))
+      if (std::abs(f.distance_m() - 2.0) < 0.01) new_face = find(d.last(), f.id());
+    ASSERT_NE(new_face, nullptr) << c.what;
+    EXPECT_EQ(new_face->joining_id(), c.replaced ? id : 0U) << c.what;
     d.process_until(3.5);
     a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
     ASSERT_EQ(a.size(), 1U) << c.what;

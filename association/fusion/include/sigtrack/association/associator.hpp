@@ -125,8 +125,8 @@ class Associator {
   bool associate(Stream& a, Stream& b, Nanos t_ns, bool check_location);
   // Ours (live_member_replaces_dormant): for each type that a's and b's associations both hold,
   // a dormant member gives way to a live one of that type; false (nothing changed) if a type has
-  // two live or two dormant members.
-  bool make_room_for(Stream& a, Stream& b, Nanos t_ns);
+  // two live or two dormant members. With apply false it only says whether it would.
+  bool make_room_for(const Stream& a, const Stream& b, Nanos t_ns, bool apply);
   void merge_duplicates(Nanos t_ns, std::vector<std::uint64_t>& ended);
   void lower_level(Nanos t_ns);
   void higher_level(Nanos t_ns);
