@@ -108,8 +108,14 @@ void DirectionClusters::update(std::span<const InterauralBin> peaks,
 
   direction_of_peak.assign(peaks.size(), -1);
   // A second direction only from votes of a whole time constant: the first frames after a
-  // start (or a turn) hold a few votes, and any stray one is a third of them.
-  if (direction_index_.size() < 2 || frames_ < warm_up_frames_) return;
+  // start (or a turn) hold a few votes, and any stray one is a third of them. Until then only
+  // the strongest is reported, so that nothing downstream splits the spectrum by directions
+  // whose peaks are all unlabelled.
+  if (frames_ < warm_up_frames_ && direction_index_.size() > 1) {
+    direction_index_.resize(1);
+    directions_deg_.resize(1);
+  }
+  if (direction_index_.size() < 2) return;
   const std::size_t nd = direction_index_.size();
   std::vector<double>& at_direction = at_direction_;
   at_direction.resize(nd);

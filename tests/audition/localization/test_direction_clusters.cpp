@@ -91,16 +91,21 @@ TEST(DirectionClusters, NothingIsSplitWithinOneTimeConstantOfAStartOrAReset) {
   const auto labelled = [&] {
     return std::count_if(of_peak.begin(), of_peak.end(), [](int d) { return d >= 0; });
   };
+  // Meanwhile at most one direction is reported: nothing downstream splits by directions
+  // whose peaks are all unlabelled.
   for (int frame = 1; frame < 8; ++frame) {
     c.update(peaks, of_peak);
     EXPECT_EQ(labelled(), 0) << "frame " << frame;
+    EXPECT_LE(c.directions_deg().size(), 1U) << "frame " << frame;
   }
   c.update(peaks, of_peak);  // the 8th
   EXPECT_GT(labelled(), 0);
+  EXPECT_EQ(c.directions_deg().size(), 2U);
   c.reset();  // the body turned
   EXPECT_TRUE(c.directions_deg().empty());
   c.update(peaks, of_peak);
   EXPECT_EQ(labelled(), 0);
+  EXPECT_LE(c.directions_deg().size(), 1U);
 }
 
 TEST(DirectionClusters, OnlyPeaksThatOneDirectionExplainsVote) {

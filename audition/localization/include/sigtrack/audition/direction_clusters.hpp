@@ -42,7 +42,8 @@ class DirectionClusters {
   // Forgets the votes and directions (the body turned: they were heard in another frame).
   void reset();
 
-  // The directions after the last update, most votes first.
+  // The directions after the last update, most votes first; within one time constant of a
+  // start or reset() at most one.
   const std::vector<double>& directions_deg() const { return directions_deg_; }
 
  private:
