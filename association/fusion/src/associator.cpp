@@ -1,6 +1,7 @@
 #include "sigtrack/association/associator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -202,7 +203,10 @@ bool Associator::make_room_for(const Stream& a, const Stream& b, Nanos t_ns, boo
     if (g != nullptr) return member_of(*g, m);
     return s.modality() == m ? &s : nullptr;
   };
-  std::vector<std::pair<AssociationStream*, std::uint64_t>> leaving;
+  // At most one leaving member per type; called per candidate pair in update_joining, so no
+  // allocation.
+  std::array<std::pair<AssociationStream*, std::uint64_t>, kModalities> leaving{};
+  std::size_t n_leaving = 0;
   for (const Modality m :
        {Modality::kSound, Modality::kFace, Modality::kStereo, Modality::kSpeaker}) {
     if ((common & modality_bit(m)) == 0) continue;
@@ -213,10 +217,10 @@ bool Associator::make_room_for(const Stream& a, const Stream& b, Nanos t_ns, boo
     if (live_a == live(*in_b, t_ns)) return false;  // two people side by side, or no telling
     AssociationStream* g = live_a ? gb : ga;
     if (g == nullptr) return false;  // a lone stream is live here (lower level takes live ones)
-    leaving.emplace_back(g, (live_a ? in_b : in_a)->key());
+    leaving[n_leaving++] = {g, (live_a ? in_b : in_a)->key()};
   }
   if (apply)
-    for (const auto& [g, key] : leaving) remove_member(*g, key);
+    for (std::size_t i = 0; i < n_leaving; ++i) remove_member(*leaving[i].first, leaving[i].second);
   return true;
 }
 
@@ -242,7 +246,7 @@ Stream* Associator::member_of(const AssociationStream& a, Modality m) {
 
 std::string Associator::member_label(const AssociationStream& a, Modality m) {
   const Stream* s = member_of(a, m);
-  return s == nullptr || s->label() == "unknown" ? std::string() : s->label();
+  return s == nullptr || s->label() == kUnknownLabel ? std::string() : s->label();
 }
 
 bool Associator::merge_coinciding(Nanos t_ns) {
@@ -424,7 +428,7 @@ void Associator::lower_level(Nanos t_ns) {
 void Associator::higher_level(Nanos t_ns) {
   for (const auto& sp : formation_.streams()) {
     if (sp->modality() != Modality::kSpeaker || !sp->confirmed() || !live(*sp, t_ns)) continue;
-    if (sp->label().empty() || sp->label() == "unknown") continue;
+    if (sp->label().empty() || sp->label() == kUnknownLabel) continue;
     for (const auto& f : formation_.streams()) {
       if (f->modality() != Modality::kFace || !f->confirmed() || f->ended()) continue;
       if (f->label() != sp->label()) continue;
@@ -476,7 +480,7 @@ void Associator::inter_level(Nanos t_ns) {
       // Ours: a sound stream already associated with somebody else's face is not this
       // speaker's; one associated with this speaker's face is (higher level, paper 2 §3.5).
       const std::string face = face_name(*so);
-      if (!face.empty() && face != "unknown" && face != sp->label()) continue;
+      if (!face.empty() && face != kUnknownLabel && face != sp->label()) continue;
       if (!face.empty() && face == sp->label()) named = so.get();
       // "the nearest start time" (paper 2 §3.5); with one candidate, that one.
       if (best == nullptr || std::llabs(so->start_ns() - sp->start_ns()) <
@@ -721,7 +725,7 @@ void Associator::reidentify(Nanos t_ns) {
     // One speaker-ID event names the wrong person far more often than one face does (ours).
     if (by == Modality::kSpeaker && s.events() < min_speaker_events) return "";
     const auto labels = s.labels();
-    if (labels.empty() || labels.front().name == "unknown") return "";
+    if (labels.empty() || labels.front().name == kUnknownLabel) return "";
     if (labels.size() > 1 && !(labels[0].probability >= ratio * labels[1].probability)) return "";
     return labels.front().name;
   };

@@ -17,7 +17,7 @@ std::vector<Label> labels_of(const google::protobuf::RepeatedPtrField<v1::IdProb
                              bool unknown) {
   std::vector<Label> out;
   if (unknown || ids.empty()) {
-    out.push_back(Label{"unknown", 1.0});
+    out.push_back(Label{kUnknownLabel, 1.0});
     return out;
   }
   out.reserve(static_cast<std::size_t>(ids.size()));

@@ -68,9 +68,9 @@ struct AssociatorStats {
   std::uint64_t refused_contradictions = 0;
   std::uint64_t duplicates_merged = 0;
   std::uint64_t coinciding_merged = 0;  // association streams of one person merged (ours)
-  std::uint64_t dormant_replaced =
-      0;  // a dormant member gave way to a live one, lower level (ours)
-  std::uint64_t speaker_sound_replaced = 0;  // a dormant sound member gave way to a live one (ours)
+  // A live member took a dormant one's place (ours): lower level; inter level, a speaker's sound.
+  std::uint64_t dormant_replaced = 0;
+  std::uint64_t speaker_sound_replaced = 0;
 };
 
 class Associator {
