@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string>
 
 #include "sigtrack/association/association_config.hpp"
 
@@ -55,25 +56,25 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.intake.sound_motor_noise, MotorNoiseSound::kDrop);
 }
 
-TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {
-  auto doc = config::ConfigDocument::from_string(
-      "association:\n  delay_ms: 200\n  deassociation:\n    max_azimuth_diff_deg: 400\n", "a.yaml");
+// Loading `yaml` (named `file`) fails with a ConfigError naming `place` (file:line) and `key`.
+void expect_config_error(const std::string& yaml, const std::string& file, const std::string& place,
+                         const std::string& key) {
+  auto doc = config::ConfigDocument::from_string(yaml, file);
   try {
     load_association_settings(doc.root().section("association"));
     FAIL() << "no error";
   } catch (const config::ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("a.yaml:4"));
-    EXPECT_THAT(e.what(), HasSubstr("max_azimuth_diff_deg"));
+    EXPECT_THAT(e.what(), HasSubstr(place));
+    EXPECT_THAT(e.what(), HasSubstr(key));
   }
-  auto doc2 = config::ConfigDocument::from_string(
-      "association:\n  short_term_memory_ms: 1000\n  delay_ms: 1500\n", "b.yaml");
-  try {
-    load_association_settings(doc2.root().section("association"));
-    FAIL() << "no error";
-  } catch (const config::ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("b.yaml:3"));
-    EXPECT_THAT(e.what(), HasSubstr("delay_ms"));
-  }
+}
+
+TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {
+  expect_config_error(
+      "association:\n  delay_ms: 200\n  deassociation:\n    max_azimuth_diff_deg: 400\n", "a.yaml",
+      "a.yaml:4", "max_azimuth_diff_deg");
+  expect_config_error("association:\n  short_term_memory_ms: 1000\n  delay_ms: 1500\n", "b.yaml",
+                      "b.yaml:3", "delay_ms");
 }
 
 TEST(AssociationConfig, SpeakerFollowsLiveSoundIsReadAndMustBeABoolean) {
@@ -81,15 +82,8 @@ TEST(AssociationConfig, SpeakerFollowsLiveSoundIsReadAndMustBeABoolean) {
       "association:\n  association_rules:\n    speaker_follows_live_sound: false\n", "c.yaml");
   EXPECT_FALSE(load_association_settings(doc.root().section("association"))
                    .association.speaker_follows_live_sound);
-  auto bad = config::ConfigDocument::from_string(
-      "association:\n  association_rules:\n    speaker_follows_live_sound: often\n", "d.yaml");
-  try {
-    load_association_settings(bad.root().section("association"));
-    FAIL() << "no error";
-  } catch (const config::ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("d.yaml:3"));
-    EXPECT_THAT(e.what(), HasSubstr("speaker_follows_live_sound"));
-  }
+  expect_config_error("association:\n  association_rules:\n    speaker_follows_live_sound: often\n",
+                      "d.yaml", "d.yaml:3", "speaker_follows_live_sound");
 }
 
 }  // namespace
