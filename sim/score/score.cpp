@@ -202,6 +202,7 @@ ScoreResult score(const std::vector<ScoreFrame>& frames, const ScoreOptions& opt
       if (last != last_match.end() && last->second != hyps[h].id) {
         ++r.id_switches;
         ++p.score.id_switches;
+        r.switches.push_back(IdSwitch{f.t_s, f.truth[i].name, last->second, hyps[h].id});
       }
       last_match[f.truth[i].name] = hyps[h].id;
       current[f.truth[i].name] = hyps[h].id;
@@ -340,6 +341,10 @@ std::string score_to_json(const ScoreResult& r, int indent) {
                             {"max_abs", number(az.max_abs_deg)}};
   j["false_events"] = r.false_events;
   j["false_events_per_minute"] = number(r.false_events_per_minute);
+  j["switches"] = nlohmann::json::array();
+  for (const auto& w : r.switches)
+    j["switches"].push_back(
+        {{"t_s", w.t_s}, {"person", w.person}, {"from_id", w.from_id}, {"to_id", w.to_id}});
   j["people"] = nlohmann::json::array();
   for (const auto& p : r.people) {
     nlohmann::json pj = {{"name", p.name},
@@ -385,6 +390,15 @@ std::string score_to_table(const ScoreResult& r) {
     s += fmt::format("  {:<16} {:>8} {:>8} {:>9} {:>10} {:>6} {:>8}\n", p.name, p.counted_frames,
                      p.matched_frames, num(p.coverage), num(p.mean_abs_error_deg, 2), p.id_switches,
                      p.idf1_assigned ? std::to_string(p.idf1_hypothesis) : std::string("-"));
+  // Where the switches were (the first few: a broken tracker would print thousands).
+  constexpr std::size_t kSwitchesListed = 20;
+  for (std::size_t k = 0; k < r.switches.size() && k < kSwitchesListed; ++k) {
+    const auto& w = r.switches[k];
+    s += fmt::format("  ID switch at {:.2f} s: {} from id {} to id {}\n", w.t_s, w.person,
+                     w.from_id, w.to_id);
+  }
+  if (r.switches.size() > kSwitchesListed)
+    s += fmt::format("  ... and {} more ID switches\n", r.switches.size() - kSwitchesListed);
   return s;
 }
 

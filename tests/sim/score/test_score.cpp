@@ -134,6 +134,16 @@ TEST(Score, IdSwitchCountedOnceInMotaButIdf1PenalisesTheRest) {
   EXPECT_NEAR(r.idf1, 0.6, kEps);
   EXPECT_EQ(of(r, "A").id_switches, 1u);
   EXPECT_EQ(of(r, "A").idf1_hypothesis, 2u);
+  // Where: frame 4 (t 4 s), id 1 to id 2; listed in the JSON and the table too.
+  ASSERT_EQ(r.switches.size(), 1u);
+  EXPECT_NEAR(r.switches[0].t_s, 4.0, kEps);
+  EXPECT_EQ(r.switches[0].person, "A");
+  EXPECT_EQ(r.switches[0].from_id, 1u);
+  EXPECT_EQ(r.switches[0].to_id, 2u);
+  const auto j = nlohmann::json::parse(score_to_json(r));
+  ASSERT_EQ(j["switches"].size(), 1u);
+  EXPECT_EQ(j["switches"][0]["to_id"], 2);
+  EXPECT_NE(score_to_table(r).find("ID switch at 4.00 s: A from id 1 to id 2"), std::string::npos);
 }
 
 TEST(Score, KeepsLastCorrespondenceWhileInsideTheGate) {
@@ -213,6 +223,10 @@ TEST(Score, Idf1TwoTracksSwappingHalfway) {
   const auto r = score(frames);
   // Frame 5: both old pairs are out of the gate, both people re-matched: 2 switches of 20.
   EXPECT_EQ(r.id_switches, 2u);
+  ASSERT_EQ(r.switches.size(), 2u);
+  EXPECT_NEAR(r.switches[0].t_s, 5.0, kEps);
+  EXPECT_NEAR(r.switches[1].t_s, 5.0, kEps);
+  EXPECT_NE(r.switches[0].person, r.switches[1].person);
   EXPECT_NEAR(r.mota, 0.9, kEps);
   // Every pairing holds 5 frames: IDTP 10 of 20 truth and 20 hypothesis frames: 20 / 40.
   EXPECT_NEAR(r.idf1, 0.5, kEps);

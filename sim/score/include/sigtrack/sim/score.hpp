@@ -69,6 +69,15 @@ struct PersonScore {
   bool idf1_assigned = false;
 };
 
+// One ID switch: where it happened and between which hypotheses (a user reading a score wants to
+// know when and where their tracker lost a person).
+struct IdSwitch {
+  double t_s = 0.0;  // the frame's time
+  std::string person;
+  std::uint64_t from_id = 0;  // the person's hypothesis at their last match
+  std::uint64_t to_id = 0;
+};
+
 inline constexpr double kNotDefined = std::numeric_limits<double>::quiet_NaN();
 
 struct ScoreResult {
@@ -82,8 +91,9 @@ struct ScoreResult {
   std::uint64_t false_positives = 0;  // hypothesis-frames
   std::uint64_t ignored = 0;          // hypothesis-frames on a person who does not count
   std::uint64_t id_switches = 0;
-  double mota = kNotDefined;      // NaN without ground truth
-  double motp_deg = kNotDefined;  // NaN without matches
+  std::vector<IdSwitch> switches;  // every ID switch, in time order
+  double mota = kNotDefined;       // NaN without ground truth
+  double motp_deg = kNotDefined;   // NaN without matches
   // IDF1
   std::uint64_t idtp = 0, idfp = 0, idfn = 0;
   double idf1 = kNotDefined;  // NaN if there is neither truth nor hypothesis
