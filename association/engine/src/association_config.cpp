@@ -74,6 +74,9 @@ AssociationSettings load_association_settings(const config::Section& a) {
     f.label_recency_gain_per_s =
         sf->get_in_range<double>("label_recency_gain_per_s", f.label_recency_gain_per_s, 0.0, 1e3);
     f.merge_duplicates = sf->get<bool>("merge_duplicates", f.merge_duplicates);
+    f.absorb_tentative_duplicates =
+        sf->get<bool>("absorb_tentative_duplicates", f.absorb_tentative_duplicates);
+    f.sound_slope_prior = sf->get<bool>("sound_slope_prior", f.sound_slope_prior);
     f.duplicate_quick_ticks =
         sf->get_in_range<int>("duplicate_quick_ticks", f.duplicate_quick_ticks, 0, 1000);
     f.sound_streams_by_place = sf->get<bool>("sound_streams_by_place", f.sound_streams_by_place);

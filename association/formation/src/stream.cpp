@@ -105,6 +105,52 @@ void Stream::add(const Observation& o) {
   }
 }
 
+void Stream::absorb(const Stream& other) {
+  events_ += other.events_;
+  start_ns_ = std::min(start_ns_, other.start_ns_);
+  last_event_ns_ = std::max(last_event_ns_, other.last_event_ns_);
+  if (events_ >= static_cast<std::uint64_t>(std::max(1, confirm_events(modality_, *settings_))))
+    confirmed_ = true;
+  for (const auto& [name, votes] : other.votes_) add_votes(name, votes);
+  if (other.points_.empty()) return;
+  const bool sides = modality_ == Modality::kSound && settings_->resolve_front_back;
+  std::vector<Point> merged(points_.begin(), points_.end());
+  for (Point p : other.points_) {
+    // A sound on this stream's side: the candidate nearer its track (as add() places an event).
+    if (sides && !points_.empty()) {
+      const double predicted =
+          side_line_.valid() ? side_line_.at(p.t_ns) : position_at(p.t_ns).azimuth_deg;
+      const double front = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false);
+      const double back = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true);
+      p.azimuth_deg = azimuth_distance_deg(back, predicted) < azimuth_distance_deg(front, predicted)
+                          ? back
+                          : front;
+    }
+    merged.push_back(p);
+  }
+  std::stable_sort(merged.begin(), merged.end(),
+                   [](const Point& a, const Point& b) { return a.t_ns < b.t_ns; });
+  for (std::size_t i = 1; i < merged.size(); ++i)
+    merged[i].azimuth_deg = merged[i - 1].azimuth_deg +
+                            wrap_azimuth_deg(merged[i].azimuth_deg - merged[i - 1].azimuth_deg);
+  const Nanos keep_from = last_event_ns_ - ms_to_ns(settings_->position_fit_ms);
+  points_.clear();
+  for (const auto& p : merged)
+    if (p.t_ns >= keep_from || &p == &merged.back()) points_.push_back(p);
+  refit();
+  if (sides) {
+    std::vector<SidePoint> all(sides_.begin(), sides_.end());
+    all.insert(all.end(), other.sides_.begin(), other.sides_.end());
+    std::stable_sort(all.begin(), all.end(),
+                     [](const SidePoint& a, const SidePoint& b) { return a.t_ns < b.t_ns; });
+    const Nanos side_from = last_event_ns_ - ms_to_ns(settings_->front_back_window_ms);
+    sides_.clear();
+    for (const auto& p : all)
+      if (p.t_ns >= side_from) sides_.push_back(p);
+    resolve_front_back();
+  }
+}
+
 double Stream::world_azimuth_for(const Observation& o) const {
   if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located())
     return o.azimuth_deg;
@@ -320,8 +366,17 @@ void Stream::refit() {
   }
   const bool sloped = static_cast<double>(points_.back().t_ns - points_.front().t_ns) >=
                       settings_->min_slope_span_ms * 1e6;
-  auto line = [sloped](double cnt, double sx, double sxx, double sy, double sxy, double& v0,
-                       double& slope) {
+  // A sound's line (either side) is a walker's track: its slope has the walker's speed prior, a
+  // MAP fit (FormationSettings::sound_slope_prior): slope = Sxy / (Sxx + (sd / speed_sd)^2).
+  double ridge = 0.0;
+  if (modality_ == Modality::kSound && settings_->sound_slope_prior &&
+      settings_->front_back_walker_speed_sd_deg_s > 0.0) {
+    const double r =
+        settings_->front_back_direction_sd_deg / settings_->front_back_walker_speed_sd_deg_s;
+    ridge = r * r;
+  }
+  auto line = [sloped, ridge](double cnt, double sx, double sxx, double sy, double sxy, double& v0,
+                              double& slope) {
     const double den = cnt * sxx - sx * sx;
     // A span too short for a slope (one point, or all at one time): the mean.
     if (!sloped || cnt < 2 || den < 1e-6 * cnt * cnt) {
@@ -329,7 +384,7 @@ void Stream::refit() {
       slope = 0.0;
       return;
     }
-    slope = (cnt * sxy - sx * sy) / den;
+    slope = (cnt * sxy - sx * sy) / (den + cnt * ridge);  // den = cnt · Sxx
     v0 = (sy - slope * sx) / cnt;
   };
   line(n, st, stt, sa, sta, az0_, az_slope_);
@@ -415,18 +470,19 @@ double Stream::sound_azimuth_mismatch_deg(const Observation& o) const {
 void Stream::vote(const std::vector<Label>& labels, Nanos t_ns) {
   const double age_s = static_cast<double>(t_ns - start_ns_) * 1e-9;
   const double weight = 1.0 + settings_->label_recency_gain_per_s * std::max(0.0, age_s);
-  for (const auto& l : labels) {
-    auto it = std::find_if(votes_.begin(), votes_.end(),
-                           [&](const auto& v) { return v.first == l.name; });
-    if (it == votes_.end())
-      votes_.emplace_back(l.name, weight * l.probability);
-    else
-      it->second += weight * l.probability;
-  }
-  const auto best =
-      std::max_element(votes_.begin(), votes_.end(),
-                       [](const auto& a, const auto& b) { return a.second < b.second; });
-  label_ = best->first;
+  for (const auto& l : labels) add_votes(l.name, weight * l.probability);
+}
+
+void Stream::add_votes(const std::string& name, double votes) {
+  auto it =
+      std::find_if(votes_.begin(), votes_.end(), [&](const auto& v) { return v.first == name; });
+  if (it == votes_.end())
+    votes_.emplace_back(name, votes);
+  else
+    it->second += votes;
+  label_ = std::max_element(votes_.begin(), votes_.end(), [](const auto& a, const auto& b) {
+             return a.second < b.second;
+           })->first;
 }
 
 std::vector<Label> Stream::labels() const {

@@ -163,11 +163,14 @@ void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
   obs_taken_.assign(n, 0);
   stream_taken_.assign(streams_.size(), 0);
   for (const Pair& p : pairs_) {
-    if (obs_taken_[p.obs] || stream_taken_[p.stream]) continue;
+    if (obs_taken_[p.obs] || stream_taken_[p.stream] || streams_[p.stream]->ended()) continue;
     obs_taken_[p.obs] = 1;
     stream_taken_[p.stream] = 1;
-    streams_[p.stream]->add(obs[p.obs]);
+    Stream& s = *streams_[p.stream];
+    const bool was_confirmed = s.confirmed();
+    s.add(obs[p.obs]);
     ++stats_.connected;
+    if (!was_confirmed && s.confirmed()) absorb_tentative_beside(s, obs[p.obs].time_ns);
   }
   for (std::size_t i = 0; i < n; ++i) {
     ++stats_.observations;
@@ -194,6 +197,31 @@ void StreamFormation::connect_frame(const Observation* obs, std::size_t n) {
       streams_.back()->start_behind();
       ++stats_.started_behind;
     }
+  }
+}
+
+void StreamFormation::absorb_tentative_beside(Stream& s, Nanos t_ns) {
+  // A voice's first events, ±5° about it, may start two tentative streams about one gate apart
+  // that split the events between them; the first confirmed then stands for the talker from the
+  // events of half the spread, its mean off by half a gate (the four-in-turn replay: 12°), while
+  // the other confirms later beside it as a second person. The tentative streams of the same voice
+  // (F0 1:1) within the duplicate gate of a stream being confirmed are its events too (ours).
+  if (!formation_.absorb_tentative_duplicates || !formation_.merge_duplicates ||
+      s.modality() != Modality::kSound || s.f0_hz() <= 0.0)
+    return;
+  const double gate = formation_.duplicate_gate_factor * formation_.sound_max_azimuth_diff_deg;
+  const Position here = s.position_at(t_ns);
+  for (auto& op : streams_) {
+    Stream& o = *op;
+    if (&o == &s || o.ended() || o.confirmed() || o.modality() != Modality::kSound ||
+        !accepts(o, t_ns))
+      continue;
+    if (harmonic_mismatch(s.f0_hz(), o.f0_hz(), 1, formation_.harmonic_tolerance) < 0.0) continue;
+    if (!(azimuth_distance_deg(here.azimuth_deg, o.position_at(t_ns).azimuth_deg) <= gate))
+      continue;
+    s.absorb(o);
+    o.end();
+    ++stats_.tentative_absorbed;
   }
 }
 

@@ -49,6 +49,8 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.association.speaker_follows_live_sound, d.association.speaker_follows_live_sound);
   EXPECT_EQ(s.association.live_member_replaces_dormant, d.association.live_member_replaces_dormant);
   EXPECT_EQ(s.formation.face_unknown_matches_any, d.formation.face_unknown_matches_any);
+  EXPECT_EQ(s.formation.absorb_tentative_duplicates, d.formation.absorb_tentative_duplicates);
+  EXPECT_EQ(s.formation.sound_slope_prior, d.formation.sound_slope_prior);
   // One deliberate difference: the library keeps sound events heard while the motor ran, the
   // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_motor_noise).
   using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
@@ -77,13 +79,25 @@ TEST(AssociationConfig, OutOfRangeAndContradictionsNameFileLineAndKey) {
                       "b.yaml:3", "delay_ms");
 }
 
-TEST(AssociationConfig, SpeakerFollowsLiveSoundIsReadAndMustBeABoolean) {
-  auto doc = config::ConfigDocument::from_string(
-      "association:\n  association_rules:\n    speaker_follows_live_sound: false\n", "c.yaml");
-  EXPECT_FALSE(load_association_settings(doc.root().section("association"))
-                   .association.speaker_follows_live_sound);
-  expect_config_error("association:\n  association_rules:\n    speaker_follows_live_sound: often\n",
-                      "d.yaml", "d.yaml:3", "speaker_follows_live_sound");
+// A boolean `key` of `section`: `false` in a file is read as false (`get` reads it back from the
+// settings), and anything but a boolean is an error at its file, line and key.
+template <class Get>
+void expect_boolean_key(const std::string& section, const std::string& key, Get get) {
+  const std::string head = "association:\n  " + section + ":\n    " + key + ": ";
+  auto doc = config::ConfigDocument::from_string(head + "false\n", "off.yaml");
+  EXPECT_FALSE(get(load_association_settings(doc.root().section("association")))) << key;
+  expect_config_error(head + "often\n", "bad.yaml", "bad.yaml:3", key);
+}
+
+TEST(AssociationConfig, BooleanRulesAreReadAndMustBeBooleans) {
+  expect_boolean_key(
+      "association_rules", "speaker_follows_live_sound",
+      [](const AssociationSettings& s) { return s.association.speaker_follows_live_sound; });
+  expect_boolean_key(
+      "stream_formation", "absorb_tentative_duplicates",
+      [](const AssociationSettings& s) { return s.formation.absorb_tentative_duplicates; });
+  expect_boolean_key("stream_formation", "sound_slope_prior",
+                     [](const AssociationSettings& s) { return s.formation.sound_slope_prior; });
 }
 
 }  // namespace

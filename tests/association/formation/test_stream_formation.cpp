@@ -279,6 +279,59 @@ TEST(SoundFormation, MostReliableCandidateWins) {
   EXPECT_EQ(f.stream(0).events(), 41U);
 }
 
+// One voice's first events, ±5° about it, start two tentative streams 13° apart (the second
+// event is outside the first's ±10°); each takes the events nearer it. The one confirmed first
+// takes the other's events (absorb_tentative_duplicates): one stream, at the mean of them all.
+struct SplitVoice {
+  double far_f0_hz = 150.0;    // F0 of the events of the stream confirmed first
+  double near_az_deg = -45.0;  // where the other stream's events are
+  void feed(Fixture& f) const {
+    f.connect(sound(0.00, near_az_deg));  // the other stream starts
+    f.connect(sound(0.03, -58.0, far_f0_hz));
+    f.connect(sound(0.06, -60.0, far_f0_hz));
+    f.connect(sound(0.09, near_az_deg - 1.0));
+    f.connect(sound(0.12, -59.0, far_f0_hz));
+    f.connect(sound(0.15, -57.0, far_f0_hz));
+    f.connect(sound(0.18, -60.0, far_f0_hz));
+    f.connect(sound(0.21, -58.0, far_f0_hz));  // its sixth event: confirmed
+  }
+};
+
+TEST(SoundFormation, AConfirmedStreamTakesTheTentativeStreamOfItsVoiceBesideIt) {
+  Fixture f;
+  SplitVoice{}.feed(f);
+  ASSERT_EQ(f.live(), 1U);
+  const Stream* s = nullptr;
+  for (const auto& p : f.formation.streams())
+    if (!p->ended()) s = p.get();
+  EXPECT_TRUE(s->confirmed());
+  EXPECT_EQ(s->events(), 8U);
+  EXPECT_EQ(s->start_ns(), 0);  // the first event's time
+  EXPECT_EQ(f.formation.stats().tentative_absorbed, 1U);
+  // The 0.21 s span is shorter than min_slope_span_ms: the mean of the eight events.
+  const double mean = (-45 - 46 - 58 - 60 - 59 - 57 - 60 - 58) / 8.0;
+  EXPECT_NEAR(s->position_at(s_to_ns(0.21)).azimuth_deg, mean, 1e-9);
+  // Off: two streams, the confirmed one at the mean of its six (2.5° further off).
+  Fixture off;
+  off.settings.absorb_tentative_duplicates = false;
+  off.formation = StreamFormation{off.settings, off.deassociation};
+  SplitVoice{}.feed(off);
+  EXPECT_EQ(off.live(), 2U);
+  EXPECT_EQ(off.formation.stats().tentative_absorbed, 0U);
+}
+
+TEST(SoundFormation, NoTentativeStreamOfAnotherVoiceOrBeyondTheDuplicateGateIsTaken) {
+  // Another voice: F0 150 against 165 (10 %, beyond the 0.06 tolerance).
+  Fixture other_voice;
+  SplitVoice{165.0}.feed(other_voice);
+  EXPECT_EQ(other_voice.live(), 2U);
+  // The same voice 16.7° away, beyond the 1.5 x 10° duplicate gate (-41.5 against -58.7).
+  Fixture far;
+  SplitVoice{150.0, -41.0}.feed(far);
+  EXPECT_EQ(far.live(), 2U);
+  EXPECT_EQ(far.formation.stats().tentative_absorbed, 0U);
+}
+
 TEST(Confirmation, StreamsNeedTheirTypesEventCount) {
   Fixture f;
   for (int k = 0; k < f.settings.sound_confirm_events - 1; ++k) f.connect(sound(0.03 * k, 0.0));
@@ -316,12 +369,31 @@ TEST(SoundFormation, HeardWhileTurningItOnlyContinuesAConfirmedStream) {
 // Synchronisation: a stream without an event in a slot is interpolated on its regression line.
 TEST(StreamPosition, FollowsTheRegressionLineAndHoldsAfterTheBound) {
   FormationSettings s;
+  s.sound_slope_prior = false;  // the least-squares line (the prior: the next test)
   Stream st(1, 1, w(sound(0.0, 0.0)), s);
   for (int k = 1; k <= 15; ++k) st.add(w(sound(0.03 * k, 10.0 * 0.03 * k)));  // 10 deg/s
   EXPECT_NEAR(st.position_at(s_to_ns(0.45)).azimuth_deg, 4.5, 1e-6);
   EXPECT_NEAR(st.position_at(s_to_ns(0.50)).azimuth_deg, 5.0, 1e-6);  // 50 ms past the last
   // Followed for max_extrapolation_ms (100 ms) past the last event, then held.
   EXPECT_NEAR(st.position_at(s_to_ns(2.0)).azimuth_deg, 5.5, 1e-6);
+}
+
+// sound_slope_prior: the slope of a sound stream's line is Sxy / (Sxx + (5 / 20)^2) (the sound's
+// sd and the walker's speed sd). Events at 0, 0.1, 0.2, 0.3 s at 0, 0, 0, 6°: mean 1.5° at 0.15 s,
+// Sxx 0.05 s², Sxy 0.9 °s. Least squares: 18°/s, 4.2° at the last event; the prior: 0.9 / 0.1125
+// = 8°/s, 2.7°. A face stream's line is least squares either way.
+TEST(StreamPosition, ASoundLinesSlopeHasTheWalkersSpeedPrior) {
+  const double az[] = {0.0, 0.0, 0.0, 6.0};
+  for (const bool prior : {true, false}) {
+    FormationSettings s;
+    s.sound_slope_prior = prior;
+    Stream st(1, 1, w(sound(0.0, az[0])), s);
+    for (int k = 1; k < 4; ++k) st.add(w(sound(0.1 * k, az[k])));
+    EXPECT_NEAR(st.position_at(s_to_ns(0.3)).azimuth_deg, prior ? 2.7 : 4.2, 1e-9) << prior;
+    Stream fa(2, 2, w(face(0.0, az[0], 1.5, "a")), s);
+    for (int k = 1; k < 4; ++k) fa.add(w(face(0.1 * k, az[k], 1.5, "a")));
+    EXPECT_NEAR(fa.position_at(s_to_ns(0.3)).azimuth_deg, 4.2, 1e-9) << prior;
+  }
 }
 
 }  // namespace

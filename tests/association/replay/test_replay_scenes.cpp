@@ -4,9 +4,9 @@
 // through the engine; the snapshots are scored against the scene truth with the project's scorer
 // (CLEAR MOT, IDF1) with a 10° gate.
 //
-// The aim is MOTA >= 0.9, IDF1 >= 0.9 and at most one ID switch per scene (met on three
-// scenes, not on four-in-turn); every scene also has a test of the bound measured today (a
-// regression guard; the figures are printed either way).
+// The aim is MOTA >= 0.9, IDF1 >= 0.9 and at most one ID switch per scene (met on the four
+// scenes); every scene also has a test of the bound measured today (a regression guard; the
+// figures are printed either way).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -51,14 +51,16 @@ struct Bound {
 // Measured on this code (see association/README.md, "Replay scores"): young streams published
 // as joining the person they are next to, sound tracks followed across the side line (±90°),
 // re-identification by face, speaker, or place and voice, a dormant stream not matched by its
-// mirror, a speaker stream not sure of its name taking its runner-up. Bounds are the measured
+// mirror, a speaker stream not sure of its name taking its runner-up, a sound stream confirmed
+// taking the tentative streams of its voice beside it, a sound line's slope with the walker's
+// speed prior. Bounds are the measured
 // figures less 0.02 (MOTA, IDF1) for platform differences in the last digits of the noise draws and
 // fits.
 const Bound kMeasured[] = {
-    {"paper2-two-speakers", 0.89, 0.93, 0},       // measured 0.914 / 0.957 / 0
-    {"paper1-fig5-two-speakers", 0.96, 0.97, 0},  // measured 0.983 / 0.992 / 0
+    {"paper2-two-speakers", 0.91, 0.94, 0},       // measured 0.932 / 0.966 / 0
+    {"paper1-fig5-two-speakers", 0.94, 0.96, 0},  // measured 0.967 / 0.983 / 0
     {"paper1-crossing-talkers", 0.97, 0.97, 0},   // measured 0.995 / 0.997 / 0
-    {"paper1-four-in-turn", 0.89, 0.93, 3},       // measured 0.917 / 0.950 / 2
+    {"paper1-four-in-turn", 0.90, 0.94, 0},       // measured 0.930 / 0.964 / 0
 };
 
 class Replay : public ::testing::TestWithParam<Bound> {};
@@ -79,7 +81,7 @@ void expect_aim(const sim::ScoreResult& r) {
   EXPECT_LE(r.id_switches, 1U);
 }
 
-// The aim, met on the three scenes.
+// The aim, met on the four scenes.
 TEST(ReplayAim, CrossingTalkersMeetsTheAim) { expect_aim(scene_score("paper1-crossing-talkers")); }
 TEST(ReplayAim, Paper2TwoSpeakersMeetsTheAim) { expect_aim(scene_score("paper2-two-speakers")); }
 TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
@@ -87,17 +89,13 @@ TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
 }
 
 // Paper 1 §5's "alternative talking of four speakers" (our numbers: the paper gives none): each
-// talker silent and out of sight for 6-9 s between their turns. Not met since the sim splits
-// voices as sig-sound does (sound.split_group_probability 0.5): 0.917 / 0.950 / 2 switches
-// (without the splits 0.945 / 0.972 / 0). The two switches: E's first second, while the body
-// turns to her, a second sound stream on her pulls her association 12° off for 0.4 s. On three
-// other noise draws (sig-scene render --seed 11..13): 0.937 / 0.965 / 2, 0.940 / 0.969 / 0,
-// 0.888 / 0.881 / 4 (0.879 / 0.932 / 3 before live_member_replaces_dormant: H's voice, heard at
-// its front image beside G, now takes G's dormant sound member's place). Held by the bound in
-// kMeasured.
-TEST(ReplayAim, DISABLED_Paper1FourInTurnMeetsTheAim) {
-  expect_aim(scene_score("paper1-four-in-turn"));
-}
+// talker silent and out of sight for 6-9 s between their turns. Met on this draw since a confirmed
+// sound stream takes the tentative streams of its voice beside it (absorb_tentative_duplicates):
+// before, E's first events started two streams 13° apart that split them, the one confirmed first
+// sat 12° off her and the other became a second track for 0.4 s (0.917 / 0.950 / 2 switches).
+// Not met on most other noise draws (sig-scene render --seed 11..17: 2, 0, 4, 6, 2, 2 and 10
+// switches; association/README.md, "Replay scores", has the table).
+TEST(ReplayAim, Paper1FourInTurnMeetsTheAim) { expect_aim(scene_score("paper1-four-in-turn")); }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Replay, ::testing::ValuesIn(kMeasured), [](const auto& p) {
   std::string n = p.param.scene;

@@ -155,6 +155,12 @@ struct FormationSettings {
   double min_slope_span_ms = 300.0;
   // How far past its last event a stream's line is followed (ours: one sync cycle).
   double max_extrapolation_ms = 100.0;
+  // The slope of a sound stream's line is fitted with the walker's speed prior (ours): a MAP line,
+  // slope = Sxy / (Sxx + (front_back_direction_sd_deg / front_back_walker_speed_sd_deg_s)^2).
+  // Least squares over a young stream's few ±5° events gives a slope that carries its position
+  // 10-20° off a still talker at the line's end (the four-in-turn replay with 7° sound); the prior
+  // pulls a short span's slope towards a still source and leaves a long walk's as it is.
+  bool sound_slope_prior = true;
   // Label votes: an event's vote is its probability times (1 + gain · its time into the stream, s)
   // (paper 2 §3.5: "a later connected event has higher belief"; ours: 0.5 makes an event 2 s into
   // the stream count twice as much as the first).
@@ -170,6 +176,9 @@ struct FormationSettings {
   // Two sound streams of one voice (F0 1:1) side by side this many ticks in a row are merged
   // without waiting for the window (ours; 0: off).
   int duplicate_quick_ticks = 2;
+  // When a sound stream is confirmed, the tentative streams of its voice (F0 1:1) within the
+  // duplicate gate are absorbed into it, their events its own (ours; needs merge_duplicates).
+  bool absorb_tentative_duplicates = true;
   // Sound streams are told apart by place (ours): sig-sound's harmonic grouping splits one real
   // voice into two or three groups of unrelated F0 in the same frames (e.g. 202 and 133 Hz, sub-
   // combs of one voice), each a stream of its own by the papers' common-F0 rule. With this on, a

@@ -55,6 +55,11 @@ class Stream {
   void set_association(std::uint64_t association_key) { association_ = association_key; }
 
   void add(const Observation& o);
+  // Takes another stream's events as its own (a tentative stream of the same source beside this
+  // one, see FormationSettings::absorb_tentative_duplicates): its points and, for a sound, its
+  // (θ, ψ) pairs are merged in by time, each on the candidate nearer this stream's track, its
+  // votes added, and the lines fitted again. `other` is left as it was (the caller ends it).
+  void absorb(const Stream& other);
 
   // The world azimuth the observation has in this stream: for a sound with front-back resolution
   // on, whichever of its two candidates (front θ, or the mirror ±180° − θ behind) is nearer the
@@ -130,6 +135,8 @@ class Stream {
   void adopt(const SideFit& fit);
   void move_to_side(bool behind);
   void vote(const std::vector<Label>& labels, Nanos t_ns);
+  // Adds votes for a name and re-elects the label.
+  void add_votes(const std::string& name, double votes);
 
   const FormationSettings* settings_;
   std::uint64_t key_;

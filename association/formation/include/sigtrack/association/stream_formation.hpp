@@ -32,7 +32,8 @@ struct FormationStats {
   std::uint64_t absorbed = 0;    // sound groups of a frame beside their stream's event (by place)
   std::uint64_t not_joined = 0;  // heard while the motor ran, no confirmed stream took it
   std::uint64_t streams_ended = 0;
-  std::uint64_t started_behind = 0;  // sound streams started behind from memory (a voice back)
+  std::uint64_t started_behind = 0;      // sound streams started behind from memory (a voice back)
+  std::uint64_t tentative_absorbed = 0;  // tentative sound streams absorbed at a confirmation
 };
 
 class StreamFormation {
@@ -64,6 +65,8 @@ class StreamFormation {
 
  private:
   void connect_frame(const Observation* first, std::size_t n);
+  // FormationSettings::absorb_tentative_duplicates, when `s` has just been confirmed.
+  void absorb_tentative_beside(Stream& s, Nanos t_ns);
   // Where sound streams found behind ended (FormationSettings::front_back_memory_ms).
   struct EndedBehind {
     Nanos ended_ns;
