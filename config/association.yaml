@@ -53,7 +53,9 @@ association:
     max_extrapolation_ms: 100        # ours: follow the line one sync cycle past the last event
     # Ours: a sound stream's line has the walker's speed prior on its slope (front_back's
     # direction_sd_deg and walker_speed_sd_deg_s; types.hpp): least squares over a young stream's
-    # few events swings it 10-20 degrees off a still talker.
+    # few events swings it 10-20 degrees off a still talker. Event-level replays, 32 draws, mean
+    # MOTA 0.9457 -> 0.9455 (5 degree sound), 0.9040 -> 0.9142 (7 degree); 16 closed-loop
+    # recordings 0.434 -> 0.430 (association/README.md).
     sound_slope_prior: true
     label_recency_gain_per_s: 0.5    # ours: "a later connected event has higher belief" (paper 2)
     merge_duplicates: true           # ours: sound/face streams side by side > 50 % of 1 s are one
@@ -61,8 +63,9 @@ association:
     duplicate_quick_ticks: 2         # ours: one voice (F0 1:1) side by side 2 ticks in a row: at once
     # Ours: when a sound stream is confirmed, the tentative streams of its voice (F0 1:1) within
     # the duplicate gate are its events too (types.hpp): a voice's first +-5 degree events may start
-    # two streams one gate apart that split them. Event-level replays: four-in-turn 0.916 / 0.950 /
-    # 2 switches -> 0.929 / 0.964 / 0; 14 of the 16 other draws unchanged.
+    # two streams one gate apart that split them. Event-level replays: four-in-turn 0.917 / 0.950 /
+    # 2 switches -> 0.930 / 0.964 / 0; 32 draws, mean MOTA 0.9450 -> 0.9457 (5 degree sound),
+    # 0.8995 -> 0.9040 (7 degree).
     absorb_tentative_duplicates: true
     sound_streams_by_place: true     # ours: a frame's extra groups beside its stream's event are
                                      # absorbed; side by side is one source whatever the F0s (real
