@@ -41,6 +41,11 @@ association:
     face_unknown_matches_any: true
     speaker_established_events: 4    # ours: a speaker stream with 4 events keeps to its speaker
     speaker_clear_vote_ratio: 2      # ours: ...unless its best name has < 2x its runner-up's votes
+    # Ours: a dormant speaker stream (its speaker fell silent) is woken only by an event naming it
+    # best, not as runner-up (types.hpp). Event-level replays, 32 draws: ID switches 35 -> 17,
+    # mean MOTA 0.9455 -> 0.9479 (5 degree sound); 66 -> 48, 0.9142 -> 0.9162 (7 degree); 16
+    # closed-loop recordings: one changes (0.524 -> 0.514).
+    speaker_wakes_on_best_name: true
     face_range_tolerance_rel: 0.2    # ours: face gates widen along the line of sight by 20 % of the distance
     stereo_max_distance_m: 0.40      # paper 2: "within 40 cm"
     confirm_events:                  # ours: events before a stream stands for a person

@@ -56,6 +56,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
         sf->get_in_range<int>("speaker_established_events", f.speaker_established_events, 1, 1000);
     f.speaker_clear_vote_ratio =
         sf->get_in_range<double>("speaker_clear_vote_ratio", f.speaker_clear_vote_ratio, 0.0, 1e6);
+    f.speaker_wakes_on_best_name =
+        sf->get<bool>("speaker_wakes_on_best_name", f.speaker_wakes_on_best_name);
     f.face_range_tolerance_rel =
         sf->get_in_range<double>("face_range_tolerance_rel", f.face_range_tolerance_rel, 0.0, 10.0);
     f.stereo_max_distance_m =

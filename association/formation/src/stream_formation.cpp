@@ -89,7 +89,8 @@ double StreamFormation::mismatch(const Stream& s, const Observation& o) const {
       // "Always connected to a speaker stream" (paper 2 §3.5) — of the same speaker: the stream's
       // name among the event's best face_id_max_rank (ours: otherwise a change of speaker would
       // relabel the previous speaker's stream and its association stream). A dormant stream (an
-      // association member) takes its speaker back the same way.
+      // association member) takes its speaker back the same way, or (speaker_wakes_on_best_name)
+      // only from an event that names it best.
       int rank = -1;
       const int max_rank = std::max(1, formation_.face_id_max_rank);
       for (int i = 0; i < static_cast<int>(o.labels.size()) && i < max_rank; ++i)
@@ -116,6 +117,7 @@ double StreamFormation::mismatch(const Stream& s, const Observation& o) const {
             }
       }
       if (rank < 0) return -1.0;
+      if (!live && rank > 0 && formation_.speaker_wakes_on_best_name) return -1.0;
       return rank + std::min(0.999, static_cast<double>(gap) * 1e-10);
     }
   }

@@ -51,6 +51,7 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.formation.face_unknown_matches_any, d.formation.face_unknown_matches_any);
   EXPECT_EQ(s.formation.absorb_tentative_duplicates, d.formation.absorb_tentative_duplicates);
   EXPECT_EQ(s.formation.sound_slope_prior, d.formation.sound_slope_prior);
+  EXPECT_EQ(s.formation.speaker_wakes_on_best_name, d.formation.speaker_wakes_on_best_name);
   // One deliberate difference: the library keeps sound events heard while the motor ran, the
   // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_motor_noise).
   using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
@@ -98,6 +99,9 @@ TEST(AssociationConfig, BooleanRulesAreReadAndMustBeBooleans) {
       [](const AssociationSettings& s) { return s.formation.absorb_tentative_duplicates; });
   expect_boolean_key("stream_formation", "sound_slope_prior",
                      [](const AssociationSettings& s) { return s.formation.sound_slope_prior; });
+  expect_boolean_key(
+      "stream_formation", "speaker_wakes_on_best_name",
+      [](const AssociationSettings& s) { return s.formation.speaker_wakes_on_best_name; });
 }
 
 }  // namespace

@@ -253,6 +253,28 @@ TEST(Keepalive, StreamLivesAt490MsWithoutEventsEndsAt510) {
 }
 
 // Paper 1 §4.3: a member of an association stream keeps its place as a dormant member for 3 s.
+// speaker_wakes_on_best_name: a dormant speaker stream (an association member, 1 s without
+// events) takes back an event naming its speaker best, not one naming it second; a live stream
+// takes the runner-up as before (AnotherSpeakersTurnStartsANewStream).
+TEST(SpeakerFormation, ADormantStreamWakesOnlyOnItsBestName) {
+  for (const bool rule : {true, false}) {
+    for (const bool best : {true, false}) {
+      Fixture f;
+      f.settings.speaker_wakes_on_best_name = rule;
+      f.formation = StreamFormation{f.settings, f.deassociation};
+      for (int k = 0; k < 5; ++k) f.connect(speaker(0.2 * k, "mr_f"));
+      f.formation.find(f.stream(0).key())->set_association(1);
+      Observation e = speaker(1.8, "ms_h");  // 1 s after its last event: dormant
+      e.labels = best ? std::vector<Label>{{"mr_f", 0.9}, {"ms_h", 0.4}}
+                      : std::vector<Label>{{"ms_h", 0.9}, {"mr_f", 0.4}};
+      f.connect(e);
+      const bool wakes = best || !rule;
+      EXPECT_EQ(f.stream(0).events(), wakes ? 6U : 5U) << rule << best;
+      EXPECT_EQ(f.formation.streams().size(), wakes ? 1U : 2U) << rule << best;
+    }
+  }
+}
+
 TEST(Keepalive, AssociationMemberStaysDormantUntil3Seconds) {
   for (const auto& [gap_s, ends] :
        std::vector<std::pair<double, bool>>{{2.9, false}, {3.1, true}}) {

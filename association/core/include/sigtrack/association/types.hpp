@@ -138,6 +138,12 @@ struct FormationSettings {
   // first speaker-ID event was wrong). Else one voice makes two speaker streams, whose two
   // associations share a type and never merge. 0: off.
   double speaker_clear_vote_ratio = 2.0;
+  // A dormant speaker stream (an association member whose speaker fell silent) is woken only by
+  // an event that names its speaker best, not as its runner-up (ours). A live stream takes its
+  // runner-up because one speaker talks at a time and the stream is that talker's; a dormant one
+  // has no such claim: 20 % of the sim's speaker events name someone else best, and one naming
+  // F second while H talked woke F's stream, which then took H's voice and gave H F's id.
+  bool speaker_wakes_on_best_name = true;
   // A face's distance comes from its size and is far less accurate than its direction (about 10 %,
   // sim/events): along the line of sight the face gates (40 cm here, 10 cm face-stereo) widen by
   // this fraction of the distance; across it they stay as the paper has them (ours).
