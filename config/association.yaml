@@ -128,6 +128,10 @@ association:
     # Ours: before a name tells, a new track takes the id of the one ended named track whose last
     # position is within the sound-face gate and whose voice (F0 1:1) or face ID it has.
     identity_by_place: true
+    # Ours: ...and a new voice the id of such a track never heard (seen only) at its place
+    # (types.hpp). Event-level replays, 32 draws: ID switches 17 -> 13 (5 degree sound), 48 -> 44
+    # (7 degree); 16 closed-loop recordings: 152 -> 144, mean IDF1 0.547 -> 0.554.
+    identity_by_place_unheard: true
 
   # Paper 1: deassociated when one side "has not been found for more than 3 sec", or when the
   # directions differ by "more than 30 degree for 3 sec".

@@ -132,6 +132,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     r.identity_speaker_min_events = ar->get_in_range<int>("identity_speaker_min_events",
                                                           r.identity_speaker_min_events, 1, 1000);
     r.identity_by_place = ar->get<bool>("identity_by_place", r.identity_by_place);
+    r.identity_by_place_unheard =
+        ar->get<bool>("identity_by_place_unheard", r.identity_by_place_unheard);
   }
   if (const auto de = a.optional_section("deassociation")) {
     d.missing_ms = de->get_in_range<double>("missing_ms", d.missing_ms, 0.0, 6e5);

@@ -866,7 +866,11 @@ void Associator::reidentify(Nanos t_ns) {
             c.body && floor_distance_m(Position{c.azimuth_deg, c.distance_m, kNaN},
                                        Position{ident.last_azimuth_deg, ident.last_distance_m,
                                                 kNaN}) <= f.stereo_max_distance_m;
-        if (here && (same_voice || same_name || same_spot)) {
+        // A voice where somebody never heard stood (identity_by_place_unheard): nothing tells
+        // otherwise, and the ambiguity rule below still asks that nobody else be a candidate.
+        const bool unheard = settings_.association.identity_by_place_unheard &&
+                             c.voice_f0_hz > 0.0 && !(ident.voice_f0_hz > 0.0);
+        if (here && (same_voice || same_name || same_spot || unheard)) {
           found = oid;
           ++candidates;
         } else if (mirror && (same_voice || same_name || !(ident.voice_f0_hz > 0.0))) {

@@ -52,6 +52,7 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.formation.absorb_tentative_duplicates, d.formation.absorb_tentative_duplicates);
   EXPECT_EQ(s.formation.sound_slope_prior, d.formation.sound_slope_prior);
   EXPECT_EQ(s.formation.speaker_wakes_on_best_name, d.formation.speaker_wakes_on_best_name);
+  EXPECT_EQ(s.association.identity_by_place_unheard, d.association.identity_by_place_unheard);
   // One deliberate difference: the library keeps sound events heard while the motor ran, the
   // shipped file (for sig-sound's two ears) drops them (types.hpp, sound_motor_noise).
   using MotorNoiseSound = IntakeSettings::MotorNoiseSound;
@@ -102,6 +103,9 @@ TEST(AssociationConfig, BooleanRulesAreReadAndMustBeBooleans) {
   expect_boolean_key(
       "stream_formation", "speaker_wakes_on_best_name",
       [](const AssociationSettings& s) { return s.formation.speaker_wakes_on_best_name; });
+  expect_boolean_key(
+      "association_rules", "identity_by_place_unheard",
+      [](const AssociationSettings& s) { return s.association.identity_by_place_unheard; });
 }
 
 }  // namespace

@@ -107,6 +107,28 @@ TEST(Reidentify, AVoiceBackWhereItWasGetsItsTracksIdAtOnce) {
   }
 }
 
+// identity_by_place_unheard: Ms. A was seen at 0° (face and stereo), never heard, and went out
+// of sight; her voice at 8° takes her id from its first tick. Off, or 12° away (beyond the ±10°
+// gate), it is a new id (until a name tells).
+TEST(Reidentify, AVoiceWhereSomebodyNeverHeardStoodGetsTheirId) {
+  for (const auto& [rule, azimuth_deg, same] : std::vector<std::tuple<bool, double, bool>>{
+           {true, 8.0, true}, {true, 12.0, false}, {false, 8.0, false}}) {
+    AssociationSettings settings = exact();
+    settings.association.identity_by_place_unheard = rule;
+    Driver d(settings);
+    d.every(0.0, 2.0, 0.15, [](double t) { return face(t, 0.0, 2.0, "ms_a"); });
+    d.every(0.0, 2.0, 0.05, [](double t) { return stereo(t, 0.0, 2.0); });
+    d.process_until(1.9);
+    const std::uint64_t first = track_id_of_face(d.last());
+    ASSERT_NE(first, 0U);
+    d.every(8.0, 9.0, 0.03, [&](double t) { return testing::sound(t, azimuth_deg, 200.0); });
+    d.process_until(9.0);
+    const std::uint64_t back = first_sound_track_id(d, 8.0);
+    ASSERT_NE(back, 0U);
+    EXPECT_EQ(back == first, same) << rule << " " << azimuth_deg << "°";
+  }
+}
+
 // Two ears cannot tell a voice at 30° from one at 150° (its mirror behind them) until the body
 // turns. Ms. A was heard and seen at 30°, Ms. B seen at 150°; a voice heard at 30° may be either
 // of them: it takes neither id. Without Ms. B there it is Ms. A's.

@@ -53,7 +53,8 @@ struct Bound {
 // re-identification by face, speaker, or place and voice, a dormant stream not matched by its
 // mirror, a speaker stream not sure of its name taking its runner-up, a sound stream confirmed
 // taking the tentative streams of its voice beside it, a sound line's slope with the walker's
-// speed prior, a dormant speaker stream woken only by its best name. Bounds are the measured
+// speed prior, a dormant speaker stream woken only by its best name, a new voice taking the id
+// of somebody never heard by place. Bounds are the measured
 // figures less 0.02 (MOTA, IDF1) for platform differences in the last digits of the noise draws and
 // fits.
 const Bound kMeasured[] = {
@@ -93,8 +94,8 @@ TEST(ReplayAim, Paper1Fig5TwoSpeakersMeetsTheAim) {
 // sound stream takes the tentative streams of its voice beside it (absorb_tentative_duplicates):
 // before, E's first events started two streams 13° apart that split them, the one confirmed first
 // sat 12° off her and the other became a second track for 0.4 s (0.917 / 0.950 / 2 switches).
-// Not met on half the other noise draws (sig-scene render --seed 11..17: 2, 0, 4, 0, 0, 2 and 2
-// switches; association/README.md, "Replay scores", has the figures).
+// Not met on two of seven other noise draws (sig-scene render --seed 11..17: 2, 0, 4, 0, 0, 0 and
+// 0 switches; association/README.md, "Replay scores", has the figures).
 TEST(ReplayAim, Paper1FourInTurnMeetsTheAim) { expect_aim(scene_score("paper1-four-in-turn")); }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Replay, ::testing::ValuesIn(kMeasured), [](const auto& p) {

@@ -284,6 +284,11 @@ struct AssociationRules {
   // that name). A talker who was silent and out of sight and speaks again from where they were
   // keeps their id from their first words; a name that tells otherwise later renames it.
   bool identity_by_place = true;
+  // Ours: ...and a new voice takes by place the id of such a track that was never heard (seen
+  // only; its voice cannot tell against it). Four in turn: each talker is seen at the start and
+  // out of sight by their first turn; their first sound stream was a new id until the speaker
+  // stream named it a few ticks later (two ID switches a talker).
+  bool identity_by_place_unheard = true;
 };
 
 struct DeassociationRules {
