@@ -41,6 +41,15 @@ double candidate_world_deg(double theta_deg, double yaw_deg, bool behind) {
 }
 
 namespace {
+// Of a sound heard at body azimuth θ with the body at ψ, the world candidate (θ in front, or its
+// mirror behind; wrapped) nearer `track_deg`.
+double nearer_candidate_deg(double theta_deg, double yaw_deg, double track_deg) {
+  const double front = wrap_azimuth_deg(candidate_world_deg(theta_deg, yaw_deg, false));
+  const double back = wrap_azimuth_deg(candidate_world_deg(theta_deg, yaw_deg, true));
+  return azimuth_distance_deg(back, track_deg) < azimuth_distance_deg(front, track_deg) ? back
+                                                                                        : front;
+}
+
 bool is_behind(double body_azimuth_deg) {
   return std::abs(wrap_azimuth_deg(body_azimuth_deg)) > 90.0;
 }
@@ -117,15 +126,8 @@ void Stream::absorb(const Stream& other) {
   std::vector<Point> merged(points_.begin(), points_.end());
   for (Point p : other.points_) {
     // A sound on this stream's side: the candidate nearer its track (as add() places an event).
-    if (sides && !points_.empty()) {
-      const double predicted =
-          side_line_.valid() ? side_line_.at(p.t_ns) : position_at(p.t_ns).azimuth_deg;
-      const double front = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false);
-      const double back = candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true);
-      p.azimuth_deg = azimuth_distance_deg(back, predicted) < azimuth_distance_deg(front, predicted)
-                          ? back
-                          : front;
-    }
+    if (sides && !points_.empty())
+      p.azimuth_deg = nearer_candidate_deg(p.body_azimuth_deg, p.body_yaw_deg, track_at(p.t_ns));
     merged.push_back(p);
   }
   std::stable_sort(merged.begin(), merged.end(),
@@ -154,17 +156,14 @@ void Stream::absorb(const Stream& other) {
 double Stream::world_azimuth_for(const Observation& o) const {
   if (modality_ != Modality::kSound || !settings_->resolve_front_back || !o.located())
     return o.azimuth_deg;
-  const double front =
-      wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, false));
-  const double back =
-      wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, true));
-  if (points_.empty()) return behind_ ? back : front;
-  // The candidate on the track the stream follows over the front-back window; without one yet,
-  // the one nearer its line.
-  const double predicted =
-      side_line_.valid() ? side_line_.at(o.time_ns) : position_at(o.time_ns).azimuth_deg;
-  return azimuth_distance_deg(back, predicted) < azimuth_distance_deg(front, predicted) ? back
-                                                                                        : front;
+  if (points_.empty())
+    return wrap_azimuth_deg(candidate_world_deg(o.body_azimuth_deg, o.body_yaw_deg, behind_));
+  return nearer_candidate_deg(o.body_azimuth_deg, o.body_yaw_deg, track_at(o.time_ns));
+}
+
+double Stream::track_at(Nanos t_ns) const {
+  // The track the stream follows over the front-back window; without one yet, its line.
+  return side_line_.valid() ? side_line_.at(t_ns) : position_at(t_ns).azimuth_deg;
 }
 
 namespace {
@@ -301,12 +300,7 @@ void Stream::adopt(const SideFit& fit) {
   // Re-place the kept points on the candidates nearer the adopted track and fit the line again.
   for (std::size_t i = 0; i < points_.size(); ++i) {
     auto& p = points_[i];
-    const double l = side_line_.at(p.t_ns);
-    const double front =
-        wrap_azimuth_deg(candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, false));
-    const double back =
-        wrap_azimuth_deg(candidate_world_deg(p.body_azimuth_deg, p.body_yaw_deg, true));
-    double az = azimuth_distance_deg(back, l) < azimuth_distance_deg(front, l) ? back : front;
+    double az = nearer_candidate_deg(p.body_azimuth_deg, p.body_yaw_deg, side_line_.at(p.t_ns));
     if (i > 0) az = points_[i - 1].azimuth_deg + wrap_azimuth_deg(az - points_[i - 1].azimuth_deg);
     p.azimuth_deg = az;
   }

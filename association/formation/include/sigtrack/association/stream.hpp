@@ -127,6 +127,8 @@ class Stream {
     double cost = 0.0;
     std::vector<char> pick;
   };
+  // Where the stream's source is at `t_ns`: on its front-back track, else on its line.
+  double track_at(Nanos t_ns) const;
   SideFit fit_picks(std::vector<char> pick) const;
   SideFit refine(SideFit fit) const;
   void refit();
