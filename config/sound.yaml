@@ -227,6 +227,19 @@ audition:
       # Ours, off (floor 1): floors 0.02-0.3 measured no better on the RT60 0.4 s demo scene.
       onset_lookback_ms: 90      # ours: the peaks' onset lookback
       onset_floor: 1
+      # Ours: each group's response is (comb + w x full band) / (1 + w), the full band being
+      # GCC-PHAT's evidence (every bin of gcc_phat.min_hz..max_hz over the evidence window, the
+      # same head model), without the bins of peaks heard from another direction where two or
+      # more are heard; not while the body turns. In a room a steady partial keeps a stable but
+      # wrong interaural phase (direct sound plus the walls' reflections) that its coherence
+      # cannot show; over the whole band those errors differ bin by bin and average out. 1: both
+      # count alike (not fitted). Measured (2026-12-15, sig-scene renders, KEMAR head, sphere
+      # model): events within +-10 deg of a talker, comb alone -> w = 1: one talker at 0..+-90
+      # deg in a 6 x 5 m room, RT60 0.4 s 58 -> 69 %, RT60 0.2 s 71 -> 80 %; two talkers at once
+      # there 65 -> 84 % (0.4 s), 89 -> 96 % (0.2 s); the paper-2 demo scene 63 -> 70 %; paper 1's
+      # three scenes 83 -> 87, 89 -> 91, 91 -> 98 %. Both talkers reported in a block: 40 -> 48 %
+      # (0.4 s), 39 -> 34 % (0.2 s); tests/audition/app/test_two_talkers: 4 of 8 up, 4 down.
+      full_band_weight: 1
     sphere:
       source_distance_m: 0       # ours: 0 = plane wave (far source), else a point source there
       frequency_step_hz: 10      # ours: table step; linear interpolation errs < 1e-4 rad

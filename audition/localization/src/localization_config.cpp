@@ -178,6 +178,8 @@ LocalizationConfig load_localization_config(const config::Section& audition) {
       h.onset_lookback_ms =
           srp->get_in_range<double>("onset_lookback_ms", h.onset_lookback_ms, 1.0, 1e4);
       h.onset_floor = srp->get_in_range<double>("onset_floor", h.onset_floor, 0.0, 1.0);
+      h.full_band_weight =
+          srp->get_in_range<double>("full_band_weight", h.full_band_weight, 0.0, 100.0);
     }
   }
   const double nyquist_hz = cfg.head.sample_rate_hz / 2.0;

@@ -257,8 +257,18 @@ std::vector<double> HarmonicSrpLocalizer::steered_response(std::span<const Inter
 }
 
 LocalizationResult HarmonicSrpLocalizer::localize(std::span<const InterauralBin> bins) const {
+  return localize_mixed(bins, {}, 0.0);
+}
+
+LocalizationResult HarmonicSrpLocalizer::localize_mixed(std::span<const InterauralBin> bins,
+                                                        std::span<const double> other_response,
+                                                        double weight) const {
   LocalizationResult r;
-  const std::vector<double> score = steered_response(bins, &r.ipd_bins);
+  std::vector<double> score = steered_response(bins, &r.ipd_bins);
+  if (weight > 0.0 && other_response.size() == score.size()) {
+    for (std::size_t i = 0; i < score.size(); ++i)
+      score[i] = (score[i] + weight * other_response[i]) / (1.0 + weight);
+  }
   r.iid_sum_db = iid_sum_db(bins, config_.iid.min_hz, config_.iid.max_hz, &r.iid_bins);
   const auto order =
       ranked(azimuths_.size(), config_.n_best_directions, [&](std::size_t a, std::size_t b) {

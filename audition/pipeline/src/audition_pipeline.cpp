@@ -65,6 +65,9 @@ struct AuditionPipeline::Impl {
   std::shared_ptr<const InterauralModel> model;  // built once: a sphere or SOFA table takes a while
   std::unique_ptr<Localizer> localizer;
   bool gcc_phat = false;
+  // harmonic_srp.full_band_weight > 0: GCC-PHAT on the same head model, whose full-band steered
+  // response is mixed into each group's comb response.
+  std::unique_ptr<GccPhatLocalizer> full_band_localizer;
   std::optional<MotorNoiseCanceller> canceller;
   std::optional<HarmonicSeparator> separator;
   AuditionStats stats;
@@ -79,6 +82,10 @@ struct AuditionPipeline::Impl {
   // GCC-PHAT baseline: the full-band cross-spectra of the recent frames, summed.
   int gcc_first_bin = 0, gcc_last_bin = -1;
   std::deque<std::vector<InterauralBin>> gcc_frames;
+  // Per frame of gcc_frames, per bin: the direction (deg) of the peak whose main lobe holds the
+  // bin, NaN for none or an undecided peak; empty where fewer than two directions were heard.
+  std::deque<std::vector<float>> gcc_bin_direction_deg;
+  std::vector<float> bin_direction_deg;  // this frame's
   std::size_t gcc_window_frames = 1;
 
   // Harmonic steered response on the comb: per F0 track, per frame of the evidence window, the
@@ -131,6 +138,11 @@ struct AuditionPipeline::Impl {
         gcc_phat(config.localization.method == LocalizationMethod::kGccPhat),
         comb(config.localization.method == LocalizationMethod::kHarmonicSrp &&
              config.localization.harmonic_srp.comb) {
+    if (comb && config.localization.harmonic_srp.full_band_weight > 0.0) {
+      LocalizationConfig full_band = config.localization;
+      full_band.method = LocalizationMethod::kGccPhat;
+      full_band_localizer = std::make_unique<GccPhatLocalizer>(full_band, model);
+    }
     if (f.channels != 2 && f.channels != 4)
       throw std::invalid_argument(fmt::format(
           "sig-sound takes 2 channels (left, right ear) or 4 (ears + inner body microphones), "
@@ -235,6 +247,62 @@ struct AuditionPipeline::Impl {
     }
   }
 
+  // Which direction each full-band bin's nearest peak (within a Hann main lobe, +-2 bins) was
+  // heard from, where two or more directions are heard.
+  void label_full_band_bins(const PeakSources* sources) {
+    bin_direction_deg.clear();
+    if (sources == nullptr || sources->count() < 2) return;
+    constexpr int kLobeBins = 2;
+    const auto nan = std::numeric_limits<float>::quiet_NaN();
+    bin_direction_deg.assign(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1), nan);
+    std::vector<int> distance(bin_direction_deg.size(), kLobeBins + 1);
+    for (std::size_t p = 0; p < peak_frame.peaks.size(); ++p) {
+      const int of = sources->of_peak[p];
+      const int centre = peak_frame.peaks[p].bin - gcc_first_bin;
+      for (int k = std::max(0, centre - kLobeBins);
+           k <= std::min(static_cast<int>(distance.size()) - 1, centre + kLobeBins); ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        if (std::abs(k - centre) >= distance[i]) continue;
+        distance[i] = std::abs(k - centre);
+        bin_direction_deg[i] =
+            of >= 0 ? static_cast<float>(sources->azimuth_deg[static_cast<std::size_t>(of)]) : nan;
+      }
+    }
+  }
+
+  // The window's full band for a group heard from `azimuth_deg` (NaN: every bin): without the
+  // bins of peaks heard from another direction.
+  std::vector<InterauralBin> full_band_for(double azimuth_deg) const {
+    const double apart = config.localization.direction_clusters.min_separation_deg;
+    std::vector<InterauralBin> sum(gcc_frames.empty() ? 0 : gcc_frames.front().size());
+    for (std::size_t f = 0; f < gcc_frames.size(); ++f) {
+      const std::vector<float>& direction = gcc_bin_direction_deg[f];
+      for (std::size_t i = 0; i < sum.size(); ++i) {
+        if (!direction.empty() && !std::isnan(direction[i]) && !std::isnan(azimuth_deg) &&
+            std::abs(direction[i] - azimuth_deg) > apart)
+          continue;
+        accumulate(sum[i], gcc_frames[f][i]);
+      }
+    }
+    return sum;
+  }
+
+  // harmonic_srp.full_band_weight: the group's comb response mixed with the full band's (the
+  // bins of its own direction where two or more are heard).
+  LocalizationResult localize_with_full_band(const std::vector<InterauralBin>& comb_evidence,
+                                             const F0TrackUpdate& u,
+                                             const PeakSources* sources) const {
+    const bool has_direction = sources != nullptr && sources->count() >= 2 && u.group.source >= 0 &&
+                               static_cast<std::size_t>(u.group.source) < sources->count();
+    const double azimuth_deg = has_direction
+                                   ? sources->azimuth_deg[static_cast<std::size_t>(u.group.source)]
+                                   : std::numeric_limits<double>::quiet_NaN();
+    const std::vector<double> band =
+        full_band_localizer->steered_response(full_band_for(azimuth_deg));
+    return static_cast<const HarmonicSrpLocalizer&>(*localizer)
+        .localize_mixed(comb_evidence, band, config.localization.harmonic_srp.full_band_weight);
+  }
+
   std::vector<InterauralBin> gcc_bins(const StftFrame& frame) {
     std::vector<InterauralBin> now;
     now.reserve(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1));
@@ -253,6 +321,8 @@ struct AuditionPipeline::Impl {
     }
     gcc_frames.push_back(std::move(now));
     while (gcc_frames.size() > gcc_window_frames) gcc_frames.pop_front();
+    gcc_bin_direction_deg.push_back(bin_direction_deg);
+    while (gcc_bin_direction_deg.size() > gcc_window_frames) gcc_bin_direction_deg.pop_front();
     std::vector<InterauralBin> sum = gcc_frames.front();
     for (std::size_t f = 1; f < gcc_frames.size(); ++f)
       for (std::size_t i = 0; i < sum.size(); ++i) accumulate(sum[i], gcc_frames[f][i]);
@@ -454,6 +524,14 @@ struct AuditionPipeline::Impl {
     const auto updates = tracker.process(peak_frame, sources);
     std::vector<InterauralBin> full_band;
     if (gcc_phat && !updates.empty()) full_band = gcc_bins(frame);
+    // harmonic_srp.full_band_weight: every still frame joins the window (no gaps); a turn empties
+    // it, its frames hold the motor's noise in every bin.
+    const bool mix_full_band = full_band_localizer != nullptr && !moving;
+    if (full_band_localizer != nullptr && moving) gcc_frames.clear(), gcc_bin_direction_deg.clear();
+    if (mix_full_band) {
+      label_full_band_bins(sources);
+      gcc_bins(frame);
+    }
     std::vector<F0TrackUpdate> voiced;
     std::uint32_t group_index = 0;
     if (comb) forget_old_comb_tracks(frame.index);
@@ -479,8 +557,10 @@ struct AuditionPipeline::Impl {
       }
       voiced.push_back(u);
       const LocalizationResult loc = gcc_phat ? localizer->localize(full_band)
-                                     : comb   ? localizer->localize(comb_evidence)
-                                              : localizer->localize(u.evidence);
+                                     : mix_full_band
+                                         ? localize_with_full_band(comb_evidence, u, sources)
+                                     : comb ? localizer->localize(comb_evidence)
+                                            : localizer->localize(u.evidence);
       if (loc.n_best.empty()) continue;
       // The frames this track held back before it passed the gate, oldest first, each with its
       // own capture time, F0, peaks and power. Their direction is the track's as scored now: the

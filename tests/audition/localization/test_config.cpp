@@ -40,6 +40,8 @@ TEST(LocalizationConfig, SoundYamlHasThePapersNumbers) {
   EXPECT_EQ(cfg.ipd_belief_spread, IpdBeliefSpread::kStandardError);
   EXPECT_EQ(cfg.ipd_weighting, IpdWeighting::kEqual);
   EXPECT_EQ(cfg.head.sofa_path, "/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa");
+  // Ours (config/sound.yaml says why): the comb and the full band count alike.
+  EXPECT_EQ(cfg.harmonic_srp.full_band_weight, 1.0);
   // The front end's keys (peaks, harmonicity) and the node's are read elsewhere; everything this
   // loader owns must have been read.
   for (const std::string& key : doc.unknown_keys()) {
@@ -90,7 +92,8 @@ TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
       "    method: harmonic_srp\n"
       "    harmonic_srp: {min_hz: 100, max_hz: 3500, weighting: equal, coherence_exponent: 1,\n"
       "                   evidence: peaks, comb_search_bins: 2, comb_lobe_bins: 3,\n"
-      "                   comb_skip_foreign_peaks: true, interaural_level: false}\n");
+      "                   comb_skip_foreign_peaks: true, interaural_level: false,\n"
+      "                   full_band_weight: 2.5}\n");
   const LocalizationConfig cfg = load_localization_config(doc.root().section("audition"));
   doc.check_all_keys_used();
   EXPECT_EQ(cfg.method, LocalizationMethod::kHarmonicSrp);
@@ -103,6 +106,8 @@ TEST(LocalizationConfig, ReadsTheHarmonicSteeredResponse) {
   EXPECT_EQ(cfg.harmonic_srp.comb_lobe_bins, 3);
   EXPECT_TRUE(cfg.harmonic_srp.comb_skip_foreign_peaks);
   EXPECT_FALSE(cfg.harmonic_srp.interaural_level);
+  EXPECT_EQ(cfg.harmonic_srp.full_band_weight, 2.5);
+  EXPECT_EQ(LocalizationConfig{}.harmonic_srp.full_band_weight, 0.0);  // the library: comb alone
   EXPECT_EQ(cfg.max_frequency_hz(), 3500.0);  // the head model's tables must reach it
   const auto bad = config::load_config_string(
       "audition:\n  localization:\n    harmonic_srp: {min_hz: 3000, max_hz: 1000}\n");
@@ -168,6 +173,10 @@ TEST(LocalizationConfig, MistakesNameFileLineAndKey) {
 
   e = error_of("audition:\n  localization:\n    sofa: {fft_size: 1000}\n");
   EXPECT_EQ(e.key(), "audition.localization.sofa.fft_size");
+
+  e = error_of("audition:\n  localization:\n    harmonic_srp: {full_band_weight: -1}\n");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.key(), "audition.localization.harmonic_srp.full_band_weight");
 
   e = error_of("audition:\n  iid: {min_hz: 3000, max_hz: 1500}\n");
   EXPECT_EQ(e.key(), "audition.iid.max_hz");

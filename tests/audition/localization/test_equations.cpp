@@ -314,6 +314,31 @@ TEST(HarmonicSrp, EqualWeightsIsThePhaseTransform) {
   EXPECT_NEAR(s[2], 1.0, 1e-15);
 }
 
+TEST(HarmonicSrp, MixedWithAnotherResponseByWeight) {
+  // harmonic_srp.full_band_weight: (own + w x other) / (1 + w). Equal weights, harmonics of
+  // phases 0.1 and -0.1 (-10, 0, +10 deg): own = ((1 + cos 0.2) / 2, cos 0.1, (1 + cos 0.2) / 2),
+  // 0 deg best alone. Another response (1, 0, 0) with w = 1 puts -10 deg first at
+  // ((1 + cos 0.2) / 2 + 1) / 2, then 0 deg at cos(0.1) / 2 = 0.4975 above +10 deg at
+  // (1 + cos 0.2) / 4 = 0.4950.
+  const HarmonicSrpLocalizer loc(srp_phase_only(SrpWeighting::kEqual),
+                                 std::make_shared<LinearStub>());
+  const std::vector<InterauralBin> bins = {bin(300, 0.1), bin(600, -0.1)};
+  const std::vector<double> other = {1.0, 0.0, 0.0};
+  EXPECT_EQ(loc.localize(bins).n_best[0].azimuth_deg, 0.0);
+  const LocalizationResult mixed = loc.localize_mixed(bins, other, 1.0);
+  ASSERT_EQ(mixed.n_best.size(), 3U);
+  EXPECT_EQ(mixed.n_best[0].azimuth_deg, -10.0);
+  EXPECT_NEAR(mixed.n_best[0].belief, ((1.0 + std::cos(0.2)) / 2.0 + 1.0) / 2.0, 1e-15);
+  EXPECT_EQ(mixed.n_best[1].azimuth_deg, 0.0);
+  EXPECT_NEAR(mixed.n_best[1].belief, std::cos(0.1) / 2.0, 1e-15);
+  EXPECT_EQ(mixed.n_best[2].azimuth_deg, 10.0);
+  EXPECT_NEAR(mixed.n_best[2].belief, (1.0 + std::cos(0.2)) / 4.0, 1e-15);
+  // Weight 0, or a response over other azimuths: the group's own response alone.
+  EXPECT_EQ(loc.localize_mixed(bins, other, 0.0).n_best[0].azimuth_deg, 0.0);
+  EXPECT_EQ(loc.localize_mixed(bins, std::vector<double>{1.0, 0.0}, 1.0).n_best[0].azimuth_deg,
+            0.0);
+}
+
 TEST(HarmonicSrp, CoherenceWeightingTrustsTheSteadyHarmonic) {
   // A steady harmonic (coherence 1) at +10 deg's phase 0.1 and a smeared one (coherence 0.2:
   // |C| = 0.2 with P_L = P_R = 1) at -10 deg's phase -0.1. Weights 1^2 = 1 and 0.2^2 = 0.04:

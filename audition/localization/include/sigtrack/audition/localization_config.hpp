@@ -57,6 +57,15 @@ struct HarmonicSrpConfig {
   // carries the direct sound, a steady or decaying one mostly the room's. onset_floor 1 = off.
   double onset_lookback_ms = 90.0;
   double onset_floor = 1.0;
+  // Ours: each group's steered response is (comb + w x full band) / (1 + w), the full band being
+  // the phase-transformed cross-spectrum of every bin in gcc_phat.min_hz..max_hz summed over the
+  // evidence window (GCC-PHAT's evidence on the same head model), where two or more directions
+  // are heard without the bins of the peaks heard from another direction. In a reverberant
+  // room a steady partial keeps a stable but wrong interaural phase (the direct sound and the
+  // walls' reflections add up to it) that its coherence weight cannot see; over the whole band
+  // those errors differ from bin to bin and average out, while the comb keeps each group on its
+  // own voice. Not while the body turns (the motor's noise is in every bin). 0 = the comb alone.
+  double full_band_weight = 0.0;
 };
 
 // Where the predicted interaural phase (and level) of each hypothesis comes from.

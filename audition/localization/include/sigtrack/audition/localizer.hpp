@@ -149,6 +149,11 @@ class HarmonicSrpLocalizer final : public Localizer {
   std::vector<double> steered_response(std::span<const InterauralBin> bins,
                                        int* used = nullptr) const;
   LocalizationResult localize(std::span<const InterauralBin> bins) const override;
+  // Ranked on (this response + weight x other_response) / (1 + weight), other_response being
+  // another steered response over the same azimuths (harmonic_srp.full_band_weight: GCC-PHAT's
+  // over the full band); weight 0 or a response of another size: localize(bins).
+  LocalizationResult localize_mixed(std::span<const InterauralBin> bins,
+                                    std::span<const double> other_response, double weight) const;
   using Localizer::localize;
   const std::vector<double>& azimuths_deg() const override { return azimuths_; }
 
