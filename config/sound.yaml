@@ -229,16 +229,18 @@ audition:
       onset_floor: 1
       # Ours: each group's response is (comb + w x full band) / (1 + w), the full band being
       # GCC-PHAT's evidence (every bin of gcc_phat.min_hz..max_hz over the evidence window, the
-      # same head model), without the bins of peaks heard from another direction where two or
-      # more are heard; not while the body turns. In a room a steady partial keeps a stable but
-      # wrong interaural phase (direct sound plus the walls' reflections) that its coherence
-      # cannot show; over the whole band those errors differ bin by bin and average out. 1: both
-      # count alike (not fitted). Measured (2026-12-15, sig-scene renders, KEMAR head, sphere
-      # model): events within +-10 deg of a talker, comb alone -> w = 1: one talker at 0..+-90
-      # deg in a 6 x 5 m room, RT60 0.4 s 58 -> 69 %, RT60 0.2 s 71 -> 80 %; two talkers at once
-      # there 65 -> 84 % (0.4 s), 89 -> 96 % (0.2 s); the paper-2 demo scene 63 -> 70 %; paper 1's
-      # three scenes 83 -> 87, 89 -> 91, 91 -> 98 %. Both talkers reported in a block: 40 -> 48 %
-      # (0.4 s), 39 -> 34 % (0.2 s); tests/audition/app/test_two_talkers: 4 of 8 up, 4 down.
+      # same head model); from frames where two or more directions are heard only the bins of
+      # the peaks heard from the group's; not while the body turns. In a room a steady partial
+      # keeps a stable but wrong interaural phase (direct sound plus the walls' reflections)
+      # that its coherence cannot show; over the whole band those errors differ bin by bin and
+      # average out. 1: both count alike (not fitted). Measured 2026-12-15, comb alone -> w = 1,
+      # events within +-10 deg of a talker (sig-scene renders, KEMAR head, sphere model): one
+      # talker at 0..+-90 deg in a 6 x 5 m room, RT60 0.4 s 58 -> 64 %, 0.2 s 71 -> 75 %; two
+      # talkers at once there 65 -> 83 % (0.4 s), 89 -> 95 % (0.2 s); the paper-2 demo scene
+      # 63 -> 68 %; paper 1's three scenes 83 -> 86, 89 -> 91, 91 -> 98 %. Both talkers reported
+      # in a block, tests/audition/app/test_two_talkers: 6 of 8 conditions up (the held-out
+      # pairs' sphere scenes at 20 dB 51 -> 43 %), false sources 83 -> 23; the one-talker MAE
+      # within -0.4..+1.0 deg of before (test_accuracy_one_talker has the figures).
       full_band_weight: 1
     sphere:
       source_distance_m: 0       # ours: 0 = plane wave (far source), else a point source there

@@ -270,16 +270,19 @@ struct AuditionPipeline::Impl {
     }
   }
 
-  // The window's full band for a group heard from `azimuth_deg` (NaN: every bin): without the
-  // bins of peaks heard from another direction.
+  // The window's full band for a group heard from `azimuth_deg` (NaN: every bin). From a frame
+  // where two or more directions were heard only the bins of the peaks heard from this one:
+  // there the bins between the peaks and those of undecided peaks are mostly the louder voice's
+  // (measured: with them the quieter talker's groups were pulled to the louder one, both
+  // talkers reported less often on test_two_talkers' held-out pairs).
   std::vector<InterauralBin> full_band_for(double azimuth_deg) const {
     const double apart = config.localization.direction_clusters.min_separation_deg;
     std::vector<InterauralBin> sum(gcc_frames.empty() ? 0 : gcc_frames.front().size());
     for (std::size_t f = 0; f < gcc_frames.size(); ++f) {
       const std::vector<float>& direction = gcc_bin_direction_deg[f];
       for (std::size_t i = 0; i < sum.size(); ++i) {
-        if (!direction.empty() && !std::isnan(direction[i]) && !std::isnan(azimuth_deg) &&
-            std::abs(direction[i] - azimuth_deg) > apart)
+        if (!direction.empty() && !std::isnan(azimuth_deg) &&
+            (std::isnan(direction[i]) || std::abs(direction[i] - azimuth_deg) > apart))
           continue;
         accumulate(sum[i], gcc_frames[f][i]);
       }

@@ -149,21 +149,25 @@ INSTANTIATE_TEST_SUITE_P(Crossed, OneTalker, ::testing::ValuesIn(all_conditions(
 
 // The issue's targets are for sig-sound as shipped: the default method, harmonic_srp
 // (config/sound.yaml), asserted below; the paper's Eq. (1)-(3) and GCC-PHAT run on the same WAV
-// beside it. Measured with the pipeline of 2026-12-14 (F0 candidates from the multi-F0
+// beside it. Measured with the pipeline of 2026-12-15 (F0 candidates from the multi-F0
 // estimator first, harmonics.f0_candidates salience; direction clusters on,
-// localization.direction_clusters); MAE deg, share within +-10 deg and coverage (voiced blocks
+// localization.direction_clusters; each group's comb mixed with the full band,
+// harmonic_srp.full_band_weight 1); MAE deg, share within +-10 deg and coverage (voiced blocks
 // with any event, the same for the three: one pipeline up to the localizer):
 //                     harmonic_srp / paper / GCC-PHAT
 //   KEMAR scenes, sphere model:
-//     RT60 0.1 SNR 20  MAE 3.35 / 2.34 / 2.92, within 94.4 / 94.4 / 92.5 %, coverage 94.4 %
-//     RT60 0.1 SNR 10  MAE 3.35 / 2.36 / 3.20, within 87.3 / 86.9 / 84.6 %, coverage 87.3 %
-//     RT60 0.2 SNR 20  MAE 3.99 / 7.56 / 3.57, within 98.1 / 86.5 / 95.9 %, coverage 98.1 %
-//     RT60 0.2 SNR 10  MAE 4.94 / 7.62 / 3.46, within 86.9 / 78.7 / 89.1 %, coverage 89.9 %
+//     RT60 0.1 SNR 20  MAE 3.45 / 2.34 / 2.92, within 94.4 / 94.4 / 92.5 %, coverage 94.4 %
+//     RT60 0.1 SNR 10  MAE 3.30 / 2.36 / 3.20, within 87.3 / 86.9 / 84.6 %, coverage 87.3 %
+//     RT60 0.2 SNR 20  MAE 4.12 / 7.56 / 3.57, within 98.1 / 86.5 / 95.9 %, coverage 98.1 %
+//     RT60 0.2 SNR 10  MAE 4.08 / 7.62 / 3.46, within 89.1 / 78.7 / 89.1 %, coverage 89.9 %
 //   sphere scenes, KEMAR model:
-//     RT60 0.1 SNR 20  MAE 3.28 / 4.07 / 3.82, within 97.0 / 97.0 / 95.1 %, coverage 97.0 %
-//     RT60 0.1 SNR 10  MAE 3.46 / 3.90 / 4.46, within 86.5 / 86.1 / 84.6 %, coverage 86.5 %
-//     RT60 0.2 SNR 20  MAE 2.85 / 5.88 / 3.19, within 97.4 / 89.5 / 95.5 %, coverage 97.4 %
-//     RT60 0.2 SNR 10  MAE 3.50 / 5.77 / 3.72, within 83.5 / 79.0 / 83.5 %, coverage 85.0 %
+//     RT60 0.1 SNR 20  MAE 3.46 / 4.07 / 3.82, within 97.0 / 97.0 / 95.1 %, coverage 97.0 %
+//     RT60 0.1 SNR 10  MAE 3.85 / 3.90 / 4.46, within 86.5 / 86.1 / 84.6 %, coverage 86.5 %
+//     RT60 0.2 SNR 20  MAE 2.69 / 5.88 / 3.19, within 97.4 / 89.5 / 95.5 %, coverage 97.4 %
+//     RT60 0.2 SNR 10  MAE 2.95 / 5.77 / 3.72, within 85.0 / 79.0 / 83.5 %, coverage 85.0 %
+// With the comb alone (full_band_weight 0) harmonic_srp was, in the order above, MAE 3.35 /
+// 3.35 / 3.99 / 4.90 and 3.28 / 3.46 / 2.85 / 3.50 deg, within the same but at RT60 0.2 s, SNR
+// 10 dB (86.9 and 83.5 %); false sources 6 in all against 2 now.
 // Without direction clusters (the same day) harmonic_srp was the same in six conditions within
 // 0.1 deg and 0.4 points; at RT60 0.2 s, SNR 10 dB: KEMAR scenes MAE 4.07, within 89.1 %, sphere
 // scenes MAE 3.59, within 83.1 %. The clusters' price is the KEMAR scenes' RT60 0.2 s, SNR 10 dB:
@@ -189,10 +193,10 @@ TEST(OneTalkerShare, AtLeast85PercentOfVoicedBlocksWithin10Degrees) {
 
 // Issue 4: "better than the baseline in mean absolute error and in the share within +-10 deg, in
 // every condition". Both scored by the same rule on the same WAV, so no tolerance: strictly better.
-// NOT MET in every condition (figures above): the share within +-10 deg is better in 6 of 8
-// (not at RT60 0.2 s, SNR 10 dB: 86.9 against 89.1 %, KEMAR scenes, and 83.5 against 83.5 %,
-// sphere scenes), the mean error in 4 of 8 (the four sphere scenes). Where it loses (KEMAR scenes with the sphere
-// model, by 0.15-0.7 deg), it is the sides: +-80 deg err 5-7 deg where GCC-PHAT errs 0-3,
+// NOT MET in every condition (figures above): the share within +-10 deg is better in 7 of 8
+// (level at RT60 0.2 s, SNR 10 dB, KEMAR scenes: 89.1 against 89.1 %), the mean error in 4 of 8
+// (the four sphere scenes). Where it loses (KEMAR scenes with the sphere model, by 0.1-0.6
+// deg), it is the sides: +-80 deg err 5-7 deg where GCC-PHAT errs 0-3,
 // reported at 70-75 deg. harmonic_srp steers the model's interaural level too
 // (interaural_level), and KEMAR's IID is 2-4 dB above the 9 cm sphere's at 0.4-3 kHz (at 80 deg,
 // 2 kHz: 8.8 against 4.8 dB, which the sphere reaches at 65-70 deg), while at the sides the phase
@@ -209,38 +213,39 @@ TEST_P(OneTalker, DISABLED_BeatsTheGccPhatBaseline) {
   EXPECT_GT(m.srp.share_within(), m.baseline.share_within()) << GetParam().name();
 }
 
-// The issue's bound where it holds today, both measures (figures above).
+// The issue's bound where it holds today, both measures (figures above): the four sphere scenes
+// (RT60 0.2 s, SNR 10 dB since the full band joined the comb).
 TEST(OneTalkerBaseline, BeatsTheBaselineWhereItDoesToday) {
   for (const Condition c :
        {Condition{Head::kSphere, 0.1, 20.0}, Condition{Head::kSphere, 0.1, 10.0},
-        Condition{Head::kSphere, 0.2, 20.0}}) {
+        Condition{Head::kSphere, 0.2, 20.0}, Condition{Head::kSphere, 0.2, 10.0}}) {
     const Measured& m = measure(c);
     EXPECT_LT(m.srp.mae_deg(), m.baseline.mae_deg()) << c.name();
     EXPECT_GT(m.srp.share_within(), m.baseline.share_within()) << c.name();
   }
 }
 
-// The share within +-10 deg alone beats the baseline in every condition but the two at RT60
-// 0.2 s, SNR 10 dB (KEMAR scenes 2.2 points short, sphere scenes level; figures above).
-TEST_P(OneTalker, MoreBlocksWithin10DegreesThanTheBaselineButAtRt60Of200MsSnr10Db) {
+// The share within +-10 deg alone beats the baseline in every condition but KEMAR scenes at
+// RT60 0.2 s, SNR 10 dB (level; 2.2 points short with the comb alone; figures above).
+TEST_P(OneTalker, MoreBlocksWithin10DegreesThanTheBaselineButKemarScenesAtRt60Of200MsSnr10Db) {
   const Condition& c = GetParam();
-  if (c.rt60_s > 0.15 && c.snr_db < 15.0) GTEST_SKIP() << "not met";
+  if (c.head == Head::kKemar && c.rt60_s > 0.15 && c.snr_db < 15.0) GTEST_SKIP() << "not met";
   const Measured& m = measure(c);
   EXPECT_GT(m.srp.share_within(), m.baseline.share_within()) << c.name();
 }
 
-// Next to GCC-PHAT, a regression guard at today's level (figures above): at most 3 points fewer
-// blocks within +-10 deg (worst today -2.2, KEMAR scenes, RT60 0.2 s, SNR 10 dB) and at most
-// 1.5 x its mean error (worst today 1.43 x, the same condition; 1.20 x before the direction
-// clusters, which cost that condition 0.9 deg and gave two talkers 2-18 points, test_two_talkers).
+// Next to GCC-PHAT, a regression guard at today's level (figures above): no fewer blocks within
+// +-10 deg less 3 points (worst today level, KEMAR scenes, RT60 0.2 s, SNR 10 dB) and at most
+// 1.3 x its mean error (worst today 1.18 x, KEMAR scenes at RT60 0.1 s SNR 20 dB and 0.2 s SNR
+// 10 dB; 1.43 x with the comb alone, 1.20 x before the direction clusters).
 TEST_P(OneTalker, HarmonicSrpNoWorseThanTheBaselineByMoreThanToday) {
   const Measured& m = measure(GetParam());
   EXPECT_GE(m.srp.share_within(), m.baseline.share_within() - 0.03) << GetParam().name();
-  EXPECT_LE(m.srp.mae_deg(), 1.5 * m.baseline.mae_deg()) << GetParam().name();
+  EXPECT_LE(m.srp.mae_deg(), 1.3 * m.baseline.mae_deg()) << GetParam().name();
 }
 
 // What the share within +-10 deg is at least today in every condition, 5 points under the worst
-// (figures above): harmonic_srp 94.4 % at SNR 20 dB and 83.5 % at 10 dB; the paper's method
+// (figures above): harmonic_srp 94.4 % at SNR 20 dB and 85.0 % at 10 dB; the paper's method
 // 86.5 % and 78.7 %.
 TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
   const Measured& m = measure(GetParam());
@@ -250,7 +255,7 @@ TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
 }
 
 // Issue 4: mean absolute error <= 5 deg at RT60 0.1 s and <= 8 deg at RT60 0.2 s (SNR 20 dB),
-// for both crossings. Met: 3.35 and 3.28 deg at 0.1 s, 3.99 and 2.85 deg at 0.2 s.
+// for both crossings. Met: 3.45 and 3.46 deg at 0.1 s, 4.12 and 2.69 deg at 0.2 s.
 TEST(OneTalkerMae, AtMost5DegreesAtRt60Of100Ms) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
     EXPECT_LE(measure({h, 0.1, 20.0}).srp.mae_deg(), 5.0) << head_name(h);

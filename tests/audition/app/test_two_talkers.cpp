@@ -177,19 +177,24 @@ class TwoTalkers : public ::testing::TestWithParam<Condition> {};
 // Issue 4: "both reported in >= 70 % of cycles where both speak", for sig-sound as shipped (the
 // default method, harmonic_srp). The scene must give the test something to count: the voicing
 // rule finds blocks where both are voiced (over a second of them).
-// NOT MET YET. Pipeline of 2026-12-14 (direction clusters on: the estimator runs on each
+// NOT MET YET. Pipeline of 2026-12-15 (direction clusters on: the estimator runs on each
 // direction's part of the spectrum, each F0 collects its direction's peaks, a track's comb
-// evidence sums its frames from one direction; localization.direction_clusters), harmonic_srp /
-// paper / GCC-PHAT on the same events, blocks where both are voiced (80 for Allison and Carlo,
-// 94 for the other pairs):
-//   Allison and Carlo, KEMAR scenes, sphere model:  SNR 20 dB 60.0 / 26.2 / 21.2 %,
-//                                                   SNR 10 dB 46.2 / 22.5 / 18.8 %
-//                      sphere scenes, KEMAR model:  SNR 20 dB 52.5 / 33.8 / 20.0 %,
-//                                                   SNR 10 dB 35.0 / 18.8 / 18.8 %
-//   other pairs,       KEMAR scenes, sphere model:  SNR 20 dB 44.7 / 26.6 / 18.1 %,
-//                                                   SNR 10 dB 26.6 / 11.7 / 11.7 %
-//                      sphere scenes, KEMAR model:  SNR 20 dB 51.1 / 38.3 / 17.0 %,
-//                                                   SNR 10 dB 23.4 / 14.9 / 11.7 %
+// evidence sums its frames from one direction; localization.direction_clusters; each group's
+// comb mixed with the full band of its direction's peaks, harmonic_srp.full_band_weight 1),
+// harmonic_srp / paper / GCC-PHAT on the same events, blocks where both are voiced (80 for
+// Allison and Carlo, 94 for the other pairs):
+//   Allison and Carlo, KEMAR scenes, sphere model:  SNR 20 dB 62.5 / 26.2 / 21.2 %,
+//                                                   SNR 10 dB 50.0 / 22.5 / 18.8 %
+//                      sphere scenes, KEMAR model:  SNR 20 dB 61.3 / 33.8 / 20.0 %,
+//                                                   SNR 10 dB 37.5 / 18.8 / 18.8 %
+//   other pairs,       KEMAR scenes, sphere model:  SNR 20 dB 45.7 / 26.6 / 18.1 %,
+//                                                   SNR 10 dB 24.5 / 11.7 / 11.7 %
+//                      sphere scenes, KEMAR model:  SNR 20 dB 42.6 / 38.3 / 17.0 %,
+//                                                   SNR 10 dB 25.5 / 14.9 / 11.7 %
+// With the comb alone (full_band_weight 0) harmonic_srp was 60.0 / 46.2 / 52.5 / 35.0 % and
+// 44.7 / 26.6 / 51.1 / 23.4 %, with 83 false sources over the eight conditions against 23 now;
+// with the whole full band in every frame (the bins of other directions' peaks left out, the
+// rest kept) 62.5 / 50.0 / 56.2 / 33.8 % and 39.4 / 22.3 / 42.6 / 22.3 %.
 // Without direction clusters harmonic_srp was 47.5 / 32.5 / 46.2 / 31.2 % (Allison and Carlo)
 // and 37.2 / 24.5 / 33.0 / 19.1 % (other pairs). Where it is still short: a voice beside a
 // louder one (June at -60 deg beside Carlo at 0: 11 % of her blocks within +-10 deg) is heard
@@ -222,11 +227,12 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
 }
 
 // The harmonic steered response (method harmonic_srp, the default) on the same events, measured
-// with the pipeline of 2026-12-14 (harmonic_srp / paper / GCC-PHAT; MAE deg):
-//   Allison and Carlo, KEMAR scenes:  SNR 20 dB 5.5 / 10.9 / 3.6, SNR 10 dB 5.3 / 11.2 / 3.9
-//                      sphere scenes: SNR 20 dB 4.6 /  8.3 / 2.9, SNR 10 dB 5.5 /  9.2 / 3.5
-//   other pairs,       KEMAR scenes:  SNR 20 dB 5.2 / 12.4 / 4.7, SNR 10 dB 5.2 / 11.4 / 4.4
-//                      sphere scenes: SNR 20 dB 3.9 /  7.4 / 3.6, SNR 10 dB 4.3 /  8.7 / 4.2
+// with the pipeline of 2026-12-15 (harmonic_srp / paper / GCC-PHAT; MAE deg):
+//   Allison and Carlo, KEMAR scenes:  SNR 20 dB 4.4 / 10.9 / 3.6, SNR 10 dB 4.7 / 11.2 / 3.9
+//                      sphere scenes: SNR 20 dB 3.1 /  8.3 / 2.9, SNR 10 dB 3.4 /  9.2 / 3.5
+//   other pairs,       KEMAR scenes:  SNR 20 dB 4.9 / 12.4 / 4.7, SNR 10 dB 3.9 / 11.4 / 4.4
+//                      sphere scenes: SNR 20 dB 3.3 /  7.4 / 3.6, SNR 10 dB 3.7 /  8.7 / 4.2
+// (the comb alone: 5.5 / 5.3 / 4.5 / 5.5 and 5.2 / 5.2 / 3.9 / 4.3)
 // (GCC-PHAT's MAE is over the few blocks it places a talker at all; both reported: above). It
 // places the talkers better than Eq. (1)-(3) in every condition (same events, same rule: no
 // tolerance), and both talkers are reported at least at the cast's bar (Cast: today less 4-8

@@ -59,8 +59,8 @@ struct HarmonicSrpConfig {
   double onset_floor = 1.0;
   // Ours: each group's steered response is (comb + w x full band) / (1 + w), the full band being
   // the phase-transformed cross-spectrum of every bin in gcc_phat.min_hz..max_hz summed over the
-  // evidence window (GCC-PHAT's evidence on the same head model), where two or more directions
-  // are heard without the bins of the peaks heard from another direction. In a reverberant
+  // evidence window (GCC-PHAT's evidence on the same head model); from frames where two or more
+  // directions are heard, only the bins of the peaks heard from the group's. In a reverberant
   // room a steady partial keeps a stable but wrong interaural phase (the direct sound and the
   // walls' reflections add up to it) that its coherence weight cannot see; over the whole band
   // those errors differ from bin to bin and average out, while the comb keeps each group on its
