@@ -194,6 +194,49 @@ std::vector<double> GccPhatLocalizer::steered_response(std::span<const Interaura
   return score;
 }
 
+GccPhatLocalizer::FixedBins GccPhatLocalizer::fixed_bins(std::vector<double> frequencies_hz) const {
+  FixedBins t;
+  t.frequencies_hz = std::move(frequencies_hz);
+  const std::size_t na = azimuths_.size();
+  t.cos_ipd.resize(t.frequencies_hz.size() * na);
+  t.sin_ipd.resize(t.frequencies_hz.size() * na);
+  std::vector<double> ipd(na);
+  for (std::size_t k = 0; k < t.frequencies_hz.size(); ++k) {
+    model_->at_frequency(t.frequencies_hz[k], azimuths_, ipd, {});
+    for (std::size_t i = 0; i < na; ++i) {
+      t.cos_ipd[k * na + i] = std::cos(ipd[i]);
+      t.sin_ipd[k * na + i] = std::sin(ipd[i]);
+    }
+  }
+  return t;
+}
+
+std::vector<double> GccPhatLocalizer::steered_response(const FixedBins& table,
+                                                       std::span<const InterauralBin> bins) const {
+  if (bins.size() != table.frequencies_hz.size())
+    throw std::invalid_argument("GccPhatLocalizer: bins do not match the fixed-bin table");
+  const std::size_t na = azimuths_.size();
+  std::vector<double> score(na, 0.0);
+  int n = 0;
+  for (std::size_t k = 0; k < bins.size(); ++k) {
+    const double f = table.frequencies_hz[k];
+    if (f < config_.gcc_phat_min_hz || f > config_.gcc_phat_max_hz) continue;
+    const double magnitude = std::abs(bins[k].cross);
+    if (!(magnitude > 0.0)) continue;
+    // cos(arg C - ipd) = (Re C cos ipd + Im C sin ipd) / |C|.
+    const double c = bins[k].cross.real() / magnitude;
+    const double s = bins[k].cross.imag() / magnitude;
+    const double* cos_row = &table.cos_ipd[k * na];
+    const double* sin_row = &table.sin_ipd[k * na];
+    for (std::size_t i = 0; i < na; ++i) score[i] += c * cos_row[i] + s * sin_row[i];
+    ++n;
+  }
+  if (n > 0) {
+    for (double& v : score) v /= n;
+  }
+  return score;
+}
+
 LocalizationResult GccPhatLocalizer::localize(std::span<const InterauralBin> bins) const {
   LocalizationResult r;
   const std::vector<double> score = steered_response(bins, &r.ipd_bins);

@@ -68,6 +68,7 @@ struct AuditionPipeline::Impl {
   // harmonic_srp.full_band_weight > 0: GCC-PHAT on the same head model, whose full-band steered
   // response is mixed into each group's comb response.
   std::unique_ptr<GccPhatLocalizer> full_band_localizer;
+  GccPhatLocalizer::FixedBins full_band_table;  // the model at the full band's bins
   std::optional<MotorNoiseCanceller> canceller;
   std::optional<HarmonicSeparator> separator;
   AuditionStats stats;
@@ -86,6 +87,8 @@ struct AuditionPipeline::Impl {
   // bin, NaN for none or an undecided peak; empty where fewer than two directions were heard.
   std::deque<std::vector<float>> gcc_bin_direction_deg;
   std::vector<float> bin_direction_deg;  // this frame's
+  // This frame's full-band steered responses, per direction heard (NaN: the whole band).
+  std::vector<std::pair<double, std::vector<double>>> full_band_responses;
   std::size_t gcc_window_frames = 1;
 
   // Harmonic steered response on the comb: per F0 track, per frame of the evidence window, the
@@ -172,6 +175,11 @@ struct AuditionPipeline::Impl {
     gcc_last_bin =
         std::min(stft.bins() - 1,
                  static_cast<int>(std::floor(config.localization.gcc_phat_max_hz / bin_hz)));
+    if (full_band_localizer) {
+      std::vector<double> frequencies_hz;
+      for (int k = gcc_first_bin; k <= gcc_last_bin; ++k) frequencies_hz.push_back(k * bin_hz);
+      full_band_table = full_band_localizer->fixed_bins(std::move(frequencies_hz));
+    }
     onset_lookback_frames = std::max<std::size_t>(
         1, static_cast<std::size_t>(
                std::lround(config.localization.harmonic_srp.onset_lookback_ms / (hop_s * 1e3))));
@@ -293,20 +301,30 @@ struct AuditionPipeline::Impl {
   // harmonic_srp.full_band_weight: the group's comb response mixed with the full band's (the
   // bins of its own direction where two or more are heard).
   LocalizationResult localize_with_full_band(const std::vector<InterauralBin>& comb_evidence,
-                                             const F0TrackUpdate& u,
-                                             const PeakSources* sources) const {
+                                             const F0TrackUpdate& u, const PeakSources* sources) {
     const bool has_direction = sources != nullptr && sources->count() >= 2 && u.group.source >= 0 &&
                                static_cast<std::size_t>(u.group.source) < sources->count();
     const double azimuth_deg = has_direction
                                    ? sources->azimuth_deg[static_cast<std::size_t>(u.group.source)]
                                    : std::numeric_limits<double>::quiet_NaN();
-    const std::vector<double> band =
-        full_band_localizer->steered_response(full_band_for(azimuth_deg));
+    // One steered response per frame and direction: the groups of a direction share it.
+    auto it =
+        std::find_if(full_band_responses.begin(), full_band_responses.end(), [&](const auto& r) {
+          return r.first == azimuth_deg || (std::isnan(r.first) && std::isnan(azimuth_deg));
+        });
+    if (it == full_band_responses.end()) {
+      full_band_responses.emplace_back(
+          azimuth_deg,
+          full_band_localizer->steered_response(full_band_table, full_band_for(azimuth_deg)));
+      it = std::prev(full_band_responses.end());
+    }
     return static_cast<const HarmonicSrpLocalizer&>(*localizer)
-        .localize_mixed(comb_evidence, band, config.localization.harmonic_srp.full_band_weight);
+        .localize_mixed(comb_evidence, it->second,
+                        config.localization.harmonic_srp.full_band_weight);
   }
 
-  std::vector<InterauralBin> gcc_bins(const StftFrame& frame) {
+  // The frame's full-band cross-spectra join the window (gcc_frames).
+  void push_full_band(const StftFrame& frame) {
     std::vector<InterauralBin> now;
     now.reserve(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1));
     const auto l = frame.channel(0);
@@ -326,6 +344,11 @@ struct AuditionPipeline::Impl {
     while (gcc_frames.size() > gcc_window_frames) gcc_frames.pop_front();
     gcc_bin_direction_deg.push_back(bin_direction_deg);
     while (gcc_bin_direction_deg.size() > gcc_window_frames) gcc_bin_direction_deg.pop_front();
+    full_band_responses.clear();
+  }
+
+  std::vector<InterauralBin> gcc_bins(const StftFrame& frame) {
+    push_full_band(frame);
     std::vector<InterauralBin> sum = gcc_frames.front();
     for (std::size_t f = 1; f < gcc_frames.size(); ++f)
       for (std::size_t i = 0; i < sum.size(); ++i) accumulate(sum[i], gcc_frames[f][i]);
@@ -533,7 +556,7 @@ struct AuditionPipeline::Impl {
     if (full_band_localizer != nullptr && moving) gcc_frames.clear(), gcc_bin_direction_deg.clear();
     if (mix_full_band) {
       label_full_band_bins(sources);
-      gcc_bins(frame);
+      push_full_band(frame);
     }
     std::vector<F0TrackUpdate> voiced;
     std::uint32_t group_index = 0;

@@ -158,13 +158,13 @@ INSTANTIATE_TEST_SUITE_P(Crossed, OneTalker, ::testing::ValuesIn(all_conditions(
 //   KEMAR scenes, sphere model:
 //     RT60 0.1 SNR 20  MAE 3.45 / 2.34 / 2.92, within 94.4 / 94.4 / 92.5 %, coverage 94.4 %
 //     RT60 0.1 SNR 10  MAE 3.30 / 2.36 / 3.20, within 87.3 / 86.9 / 84.6 %, coverage 87.3 %
-//     RT60 0.2 SNR 20  MAE 4.12 / 7.56 / 3.57, within 98.1 / 86.5 / 95.9 %, coverage 98.1 %
-//     RT60 0.2 SNR 10  MAE 4.08 / 7.62 / 3.46, within 89.1 / 78.7 / 89.1 %, coverage 89.9 %
+//     RT60 0.2 SNR 20  MAE 4.16 / 7.56 / 3.57, within 98.1 / 86.5 / 95.9 %, coverage 98.1 %
+//     RT60 0.2 SNR 10  MAE 4.06 / 7.62 / 3.46, within 89.1 / 78.7 / 89.1 %, coverage 89.9 %
 //   sphere scenes, KEMAR model:
 //     RT60 0.1 SNR 20  MAE 3.46 / 4.07 / 3.82, within 97.0 / 97.0 / 95.1 %, coverage 97.0 %
 //     RT60 0.1 SNR 10  MAE 3.85 / 3.90 / 4.46, within 86.5 / 86.1 / 84.6 %, coverage 86.5 %
-//     RT60 0.2 SNR 20  MAE 2.69 / 5.88 / 3.19, within 97.4 / 89.5 / 95.5 %, coverage 97.4 %
-//     RT60 0.2 SNR 10  MAE 2.95 / 5.77 / 3.72, within 85.0 / 79.0 / 83.5 %, coverage 85.0 %
+//     RT60 0.2 SNR 20  MAE 2.71 / 5.88 / 3.19, within 97.4 / 89.5 / 95.5 %, coverage 97.4 %
+//     RT60 0.2 SNR 10  MAE 2.97 / 5.77 / 3.72, within 85.0 / 79.0 / 83.5 %, coverage 85.0 %
 // With the comb alone (full_band_weight 0) harmonic_srp was, in the order above, MAE 3.35 /
 // 3.35 / 3.99 / 4.90 and 3.28 / 3.46 / 2.85 / 3.50 deg, within the same but at RT60 0.2 s, SNR
 // 10 dB (86.9 and 83.5 %); false sources 6 in all against 2 now.
@@ -236,8 +236,8 @@ TEST_P(OneTalker, MoreBlocksWithin10DegreesThanTheBaselineButKemarScenesAtRt60Of
 
 // Next to GCC-PHAT, a regression guard at today's level (figures above): no fewer blocks within
 // +-10 deg less 3 points (worst today level, KEMAR scenes, RT60 0.2 s, SNR 10 dB) and at most
-// 1.3 x its mean error (worst today 1.18 x, KEMAR scenes at RT60 0.1 s SNR 20 dB and 0.2 s SNR
-// 10 dB; 1.43 x with the comb alone, 1.20 x before the direction clusters).
+// 1.3 x its mean error (worst today 1.18 x, KEMAR scenes at RT60 0.1 s SNR 20 dB; 1.43 x with
+// the comb alone, 1.20 x before the direction clusters).
 TEST_P(OneTalker, HarmonicSrpNoWorseThanTheBaselineByMoreThanToday) {
   const Measured& m = measure(GetParam());
   EXPECT_GE(m.srp.share_within(), m.baseline.share_within() - 0.03) << GetParam().name();
@@ -255,7 +255,7 @@ TEST_P(OneTalker, ShareWithin10DegreesAtLeastToday) {
 }
 
 // Issue 4: mean absolute error <= 5 deg at RT60 0.1 s and <= 8 deg at RT60 0.2 s (SNR 20 dB),
-// for both crossings. Met: 3.45 and 3.46 deg at 0.1 s, 4.12 and 2.69 deg at 0.2 s.
+// for both crossings. Met: 3.45 and 3.46 deg at 0.1 s, 4.16 and 2.71 deg at 0.2 s.
 TEST(OneTalkerMae, AtMost5DegreesAtRt60Of100Ms) {
   for (Head h : {Head::kKemar, Head::kSphere}) {
     EXPECT_LE(measure({h, 0.1, 20.0}).srp.mae_deg(), 5.0) << head_name(h);

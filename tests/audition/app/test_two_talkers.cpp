@@ -230,7 +230,7 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
 // with the pipeline of 2026-12-15 (harmonic_srp / paper / GCC-PHAT; MAE deg):
 //   Allison and Carlo, KEMAR scenes:  SNR 20 dB 4.4 / 10.9 / 3.6, SNR 10 dB 4.7 / 11.2 / 3.9
 //                      sphere scenes: SNR 20 dB 3.1 /  8.3 / 2.9, SNR 10 dB 3.4 /  9.2 / 3.5
-//   other pairs,       KEMAR scenes:  SNR 20 dB 4.9 / 12.4 / 4.7, SNR 10 dB 3.9 / 11.4 / 4.4
+//   other pairs,       KEMAR scenes:  SNR 20 dB 5.0 / 12.4 / 4.7, SNR 10 dB 3.9 / 11.4 / 4.4
 //                      sphere scenes: SNR 20 dB 3.3 /  7.4 / 3.6, SNR 10 dB 3.7 /  8.7 / 4.2
 // (the comb alone: 5.5 / 5.3 / 4.5 / 5.5 and 5.2 / 5.2 / 3.9 / 4.3)
 // (GCC-PHAT's MAE is over the few blocks it places a talker at all; both reported: above). It

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "sigtrack/audition/interaural_model.hpp"
 #include "sigtrack/audition/localizer.hpp"
 
 namespace sigtrack::audition {
@@ -280,6 +281,29 @@ TEST(GccPhat, HandComputedSteeredResponse) {
   EXPECT_EQ(r.n_best[0].azimuth_deg, 10.0);
   EXPECT_NEAR(r.n_best[0].belief, 1.0, 1e-15);
   EXPECT_EQ(r.n_best[2].azimuth_deg, -10.0);
+}
+
+TEST(GccPhat, FixedBinTableGivesTheSameResponse) {
+  // The table (cos and sin of the model's phase, made once) against the per-bin trigonometry, on
+  // the rigid sphere at an STFT's bins, every hypothesis; a bin without cross-spectrum and the
+  // bins outside the band are absent in both.
+  LocalizationConfig cfg;
+  cfg.head.kind = HeadModelKind::kSphere;
+  const GccPhatLocalizer loc(cfg, make_interaural_model(cfg));
+  std::vector<double> hz;
+  std::vector<InterauralBin> bins;
+  for (int k = 1; k < 300; ++k) {
+    hz.push_back(k * 11.71875);
+    const double phase = std::fmod(0.37 * k, 2.0 * std::numbers::pi) - std::numbers::pi;
+    bins.push_back(bin(hz.back(), phase, k % 7 == 0 ? 0.0 : 0.5 + 0.01 * k));
+  }
+  const auto table = loc.fixed_bins(hz);
+  const auto expected = loc.steered_response(bins);
+  const auto got = loc.steered_response(table, bins);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], expected[i], 1e-12) << i;
+  bins.pop_back();
+  EXPECT_THROW(loc.steered_response(table, bins), std::invalid_argument);
 }
 
 // The harmonic steered response (method harmonic_srp), phase only, on hand-made harmonics.

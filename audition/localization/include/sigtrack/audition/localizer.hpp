@@ -125,6 +125,18 @@ class GccPhatLocalizer final : public Localizer {
   using Localizer::localize;
   const std::vector<double>& azimuths_deg() const override { return azimuths_; }
 
+  // The model's phase at fixed frequencies (an STFT's bins), as cos and sin per hypothesis, made
+  // once: the response over bins at those frequencies is then a sum of products, no trigonometry.
+  struct FixedBins {
+    std::vector<double> frequencies_hz;
+    std::vector<double> cos_ipd, sin_ipd;  // frequency-major, azimuths_deg().size() per row
+  };
+  FixedBins fixed_bins(std::vector<double> frequencies_hz) const;
+  // steered_response(bins) for bins at table.frequencies_hz, in that order (bins.size() equal);
+  // a bin without cross-spectrum counts as absent.
+  std::vector<double> steered_response(const FixedBins& table,
+                                       std::span<const InterauralBin> bins) const;
+
  private:
   LocalizationConfig config_;
   std::shared_ptr<const InterauralModel> model_;
