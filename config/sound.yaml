@@ -236,11 +236,11 @@ audition:
       # average out. 1: both count alike (not fitted). Measured 2026-12-15, comb alone -> w = 1,
       # events within +-10 deg of a talker (sig-scene renders, KEMAR head, sphere model): one
       # talker at 0..+-90 deg in a 6 x 5 m room, RT60 0.4 s 58 -> 64 %, 0.2 s 71 -> 75 %; two
-      # talkers at once there 65 -> 83 % (0.4 s), 89 -> 95 % (0.2 s); the paper-2 demo scene
+      # talkers at once there 65 -> 82 % (0.4 s), 89 -> 95 % (0.2 s); the paper-2 demo scene
       # 63 -> 68 %; paper 1's three scenes 83 -> 86, 89 -> 91, 91 -> 98 %. Both talkers reported
       # in a block, tests/audition/app/test_two_talkers: 6 of 8 conditions up (the held-out
       # pairs' sphere scenes at 20 dB 51 -> 43 %), false sources 83 -> 23; the one-talker MAE
-      # within -0.4..+1.0 deg of before (test_accuracy_one_talker has the figures).
+      # within -0.8..+0.4 deg of before (test_accuracy_one_talker has the figures).
       full_band_weight: 1
     sphere:
       source_distance_m: 0       # ours: 0 = plane wave (far source), else a point source there

@@ -259,7 +259,9 @@ struct AuditionPipeline::Impl {
   // heard from, where two or more directions are heard.
   void label_full_band_bins(const PeakSources* sources) {
     bin_direction_deg.clear();
-    if (sources == nullptr || sources->count() < 2) return;
+    if (sources == nullptr || sources->count() < 2 ||
+        sources->of_peak.size() != peak_frame.peaks.size())
+      return;
     constexpr int kLobeBins = 2;
     const auto nan = std::numeric_limits<float>::quiet_NaN();
     bin_direction_deg.assign(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1), nan);
@@ -553,7 +555,10 @@ struct AuditionPipeline::Impl {
     // harmonic_srp.full_band_weight: every still frame joins the window (no gaps); a turn empties
     // it, its frames hold the motor's noise in every bin.
     const bool mix_full_band = full_band_localizer != nullptr && !moving;
-    if (full_band_localizer != nullptr && moving) gcc_frames.clear(), gcc_bin_direction_deg.clear();
+    if (full_band_localizer != nullptr && moving) {
+      gcc_frames.clear();
+      gcc_bin_direction_deg.clear();
+    }
     if (mix_full_band) {
       label_full_band_bins(sources);
       push_full_band(frame);
