@@ -115,6 +115,11 @@ association:
     # the live one. Offline, 43 closed-loop recordings of the bundled scenes: mean MOTA 0.301 ->
     # 0.345 (up in 29, down in 9); the event-level replays do not change.
     speaker_follows_live_sound: true
+    # Ours: ... but where the association holds a dormant face or stereo member, only a sound
+    # stream within deassociation.max_azimuth_diff_deg of that seen place (types.hpp). 32
+    # event-level draws: ID switches 13 -> 11 (5 deg sound), the aim met on 27 -> 28; 28
+    # closed-loop recordings: switches 269 -> 252, IDF1 0.563 -> 0.567, MOTA 0.443 -> 0.440.
+    speaker_follows_sound_near_seen_place: true
     # Ours: when the lower-level rule associates two live streams whose associations both hold a
     # member of one type, live on one side and dormant on the other, the dormant one leaves
     # (types.hpp). Offline, the same 43 recordings: mean MOTA 0.345 -> 0.387 (up in 33, down in 4).

@@ -122,6 +122,8 @@ AssociationSettings load_association_settings(const config::Section& a) {
     r.voice_memory = ar->get<bool>("voice_memory", r.voice_memory);
     r.speaker_follows_live_sound =
         ar->get<bool>("speaker_follows_live_sound", r.speaker_follows_live_sound);
+    r.speaker_follows_sound_near_seen_place = ar->get<bool>(
+        "speaker_follows_sound_near_seen_place", r.speaker_follows_sound_near_seen_place);
     r.live_member_replaces_dormant =
         ar->get<bool>("live_member_replaces_dormant", r.live_member_replaces_dormant);
     r.identity_memory_ms =

@@ -467,6 +467,19 @@ void Associator::inter_level(Nanos t_ns) {
     }
     // With the dormant sound member left out, the types the speaker's association would hold.
     const unsigned own_types = types_of(*sp) & ~(stale_sound != nullptr ? sound_bit : 0U);
+    // The place a camera saw the association at last (its most accurate dormant face or stereo
+    // member), where a live sound stream must be to take the dormant one's place.
+    const Stream* seen = nullptr;
+    if (stale_sound != nullptr && settings_.association.speaker_follows_sound_near_seen_place) {
+      for (const auto k : g->members) {
+        const Stream* m = formation_.find(k);
+        if (m == nullptr ||
+            (m->modality() != Modality::kFace && m->modality() != Modality::kStereo))
+          continue;
+        if (seen == nullptr || location_rank(m->modality()) < location_rank(seen->modality()))
+          seen = m;
+      }
+    }
     Stream* best = nullptr;
     Stream* named = nullptr;
     for (const auto& so : formation_.streams()) {
@@ -475,6 +488,10 @@ void Associator::inter_level(Nanos t_ns) {
       if (stale_sound == nullptr) {
         if (!may_associate(*sp, *so)) continue;
       } else if (so->association() == sp->association() || (own_types & types_of(*so)) != 0) {
+        continue;
+      } else if (seen != nullptr && azimuth_distance_deg(so->position_at(t_ns).azimuth_deg,
+                                                         seen->position_at(t_ns).azimuth_deg) >
+                                        settings_.deassociation.max_azimuth_diff_deg) {
         continue;
       }
       // Ours: a sound stream already associated with somebody else's face is not this

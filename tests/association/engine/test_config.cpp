@@ -47,6 +47,8 @@ TEST(AssociationConfig, ShippedFileHasThePapersNumbersAndEveryKeyIsRead) {
   EXPECT_EQ(s.intake.motor.max_extrapolation_ms, d.intake.motor.max_extrapolation_ms);
   EXPECT_EQ(s.intake.sound_refine_window_deg, d.intake.sound_refine_window_deg);
   EXPECT_EQ(s.association.speaker_follows_live_sound, d.association.speaker_follows_live_sound);
+  EXPECT_EQ(s.association.speaker_follows_sound_near_seen_place,
+            d.association.speaker_follows_sound_near_seen_place);
   EXPECT_EQ(s.association.live_member_replaces_dormant, d.association.live_member_replaces_dormant);
   EXPECT_EQ(s.formation.face_unknown_matches_any, d.formation.face_unknown_matches_any);
   EXPECT_EQ(s.formation.absorb_tentative_duplicates, d.formation.absorb_tentative_duplicates);
@@ -95,6 +97,10 @@ TEST(AssociationConfig, BooleanRulesAreReadAndMustBeBooleans) {
   expect_boolean_key(
       "association_rules", "speaker_follows_live_sound",
       [](const AssociationSettings& s) { return s.association.speaker_follows_live_sound; });
+  expect_boolean_key("association_rules", "speaker_follows_sound_near_seen_place",
+                     [](const AssociationSettings& s) {
+                       return s.association.speaker_follows_sound_near_seen_place;
+                     });
   expect_boolean_key(
       "stream_formation", "absorb_tentative_duplicates",
       [](const AssociationSettings& s) { return s.formation.absorb_tentative_duplicates; });

@@ -180,6 +180,44 @@ TEST(InterLevel, ALiveSoundStreamTakesTheDormantOnesPlaceBesideALiveSpeaker) {
   }
 }
 
+// Ours (association_rules.speaker_follows_sound_near_seen_place): as above, but a stereo camera
+// saw the talker at -40 deg with her sound until 1.5 s (both dormant from 2.0 s). A live sound
+// stream 70 deg away (at +30) is somebody else's voice under the same speaker stream: with the
+// gate the association keeps its seen place; without it, it jumps there. One 25 deg away (at
+// -15, inside the 30 deg de-association gate) still takes the dormant sound's place.
+TEST(InterLevel, ALiveSoundStreamTakesTheDormantOnesPlaceOnlyNearWhereACameraSawThem) {
+  struct Case {
+    bool gate;
+    double new_sound_deg;
+    double expected_azimuth_deg;
+  };
+  for (const auto& c :
+       std::vector<Case>{{true, 30.0, -40.0}, {false, 30.0, 30.0}, {true, -15.0, -15.0}}) {
+    AssociationSettings settings = exact();
+    settings.association.speaker_follows_sound_near_seen_place = c.gate;
+    settings.association.voice_memory = false;  // the new voice is 200 Hz: not refused by F0
+    Driver d(settings);
+    d.every(0.0, 1.5, 0.03, [](double t) { return sound(t, -40.0, 110.0); });
+    d.every(0.0, 1.5, 0.05, [](double t) { return stereo(t + 0.002, -40.0, 2.0); });
+    d.every(0.5, 5.0, 0.2, [](double t) { return speaker(t + 0.004, "mr_a"); });
+    d.every(2.5, 5.0, 0.03, [&](double t) { return sound(t + 0.001, c.new_sound_deg, 200.0); });
+    d.process_until(1.2);
+    auto a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << c.gate << " " << c.new_sound_deg;
+    const auto id = a[0].id();
+    d.process_until(3.5);
+    a = of_kind(d.last(), v1::STREAM_ASSOCIATION);
+    ASSERT_EQ(a.size(), 1U) << c.gate << " " << c.new_sound_deg;
+    EXPECT_EQ(a[0].id(), id) << c.gate << " " << c.new_sound_deg;
+    // Its place: the live sound's when it took the dormant one's place, else the stereo's.
+    EXPECT_NEAR(a[0].azimuth_deg(), c.expected_azimuth_deg, 1e-6)
+        << c.gate << " " << c.new_sound_deg;
+    EXPECT_EQ(d.engine().stats().association.speaker_sound_replaced,
+              c.expected_azimuth_deg == c.new_sound_deg ? 1U : 0U)
+        << c.gate << " " << c.new_sound_deg;
+  }
+}
+
 // Contradictions: an association stream holding a sound stream takes no second one; one
 // holding no stereo stream takes a stereo stream.
 TEST(Contradiction, AssociatedStreamsOnlyWithoutCommonTypes) {

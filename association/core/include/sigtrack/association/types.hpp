@@ -260,6 +260,13 @@ struct AssociationRules {
   // the turn brought their new stream to the right place, and the association stayed at the
   // stale place for up to 3 s beside it (a false track and a missed person).
   bool speaker_follows_live_sound = true;
+  // Ours: ... but where the association holds a dormant face or stereo member, only a live sound
+  // stream within the de-association gate (deassociation.max_azimuth_diff_deg, paper 1's 30°) of
+  // that seen place: a camera's place is no folded image, and a person does not jump further in
+  // the dormant member's 3 s. In the closed loop a talker's association (face and stereo seen at
+  // 21°, both just gone dormant as the body turned) took the voice of the person 36° beside her
+  // through their common "unknown" speaker stream, and both changed ids.
+  bool speaker_follows_sound_near_seen_place = true;
   // Ours: two live streams that the lower-level rule associates, but whose associations hold a
   // member of a common type, are associated when that member is dormant on one side and live on
   // the other: the dormant member leaves (paper 2 §3.5 lets no association hold two of a type).
