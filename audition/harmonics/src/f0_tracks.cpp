@@ -108,21 +108,8 @@ std::vector<F0Estimate> HarmonicTracker::estimate_by_source(const PeakFrame& fra
   // belongs to its nearest peak; a direction's part of the spectrum leaves out the bins of the
   // other directions' peaks (two voices' partials a bin apart keep a bin each).
   constexpr int kLobeBins = 2;
-  const auto bins = static_cast<int>(frame.above_floor_power.size());
-  nearest_peak_.assign(static_cast<std::size_t>(std::max(bins, 0)), -1);
-  std::vector<int>& distance = nearest_distance_;
-  distance.assign(nearest_peak_.size(), kLobeBins + 1);
-  for (std::size_t p = 0; p < frame.peaks.size(); ++p) {
-    const int centre = frame.peaks[p].bin - frame.spectrum_first_bin;
-    for (int k = std::max(0, centre - kLobeBins); k <= std::min(bins - 1, centre + kLobeBins);
-         ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      if (std::abs(k - centre) < distance[i]) {
-        distance[i] = std::abs(k - centre);
-        nearest_peak_[i] = static_cast<int>(p);
-      }
-    }
-  }
+  nearest_peak_.resize(frame.above_floor_power.size());
+  nearest_peaks(frame.peaks, frame.spectrum_first_bin, kLobeBins, nearest_peak_, nearest_distance_);
   std::vector<F0Estimate> all;
   for (std::size_t s = 0; s < sources.count(); ++s) {
     masked_power_.assign(frame.above_floor_power.begin(), frame.above_floor_power.end());

@@ -86,7 +86,8 @@ struct AuditionPipeline::Impl {
   // Per frame of gcc_frames, per bin: the direction (deg) of the peak whose main lobe holds the
   // bin, NaN for none or an undecided peak; empty where fewer than two directions were heard.
   std::deque<std::vector<float>> gcc_bin_direction_deg;
-  std::vector<float> bin_direction_deg;  // this frame's
+  std::vector<float> bin_direction_deg;                  // this frame's
+  std::vector<int> bin_nearest_peak, bin_peak_distance;  // scratch of label_full_band_bins
   // This frame's full-band steered responses, per direction heard (NaN: the whole band).
   std::vector<std::pair<double, std::vector<double>>> full_band_responses;
   std::size_t gcc_window_frames = 1;
@@ -262,21 +263,17 @@ struct AuditionPipeline::Impl {
     if (sources == nullptr || sources->count() < 2 ||
         sources->of_peak.size() != peak_frame.peaks.size())
       return;
-    constexpr int kLobeBins = 2;
+    constexpr int kLobeBins = 2;  // as the tracker's split (HarmonicTracker::estimate_by_source)
     const auto nan = std::numeric_limits<float>::quiet_NaN();
-    bin_direction_deg.assign(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1), nan);
-    std::vector<int> distance(bin_direction_deg.size(), kLobeBins + 1);
-    for (std::size_t p = 0; p < peak_frame.peaks.size(); ++p) {
-      const int of = sources->of_peak[p];
-      const int centre = peak_frame.peaks[p].bin - gcc_first_bin;
-      for (int k = std::max(0, centre - kLobeBins);
-           k <= std::min(static_cast<int>(distance.size()) - 1, centre + kLobeBins); ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        if (std::abs(k - centre) >= distance[i]) continue;
-        distance[i] = std::abs(k - centre);
+    bin_nearest_peak.resize(static_cast<std::size_t>(gcc_last_bin - gcc_first_bin + 1));
+    nearest_peaks(peak_frame.peaks, gcc_first_bin, kLobeBins, bin_nearest_peak, bin_peak_distance);
+    bin_direction_deg.assign(bin_nearest_peak.size(), nan);
+    for (std::size_t i = 0; i < bin_nearest_peak.size(); ++i) {
+      if (bin_nearest_peak[i] < 0) continue;
+      const int of = sources->of_peak[static_cast<std::size_t>(bin_nearest_peak[i])];
+      if (of >= 0)
         bin_direction_deg[i] =
-            of >= 0 ? static_cast<float>(sources->azimuth_deg[static_cast<std::size_t>(of)]) : nan;
-      }
+            static_cast<float>(sources->azimuth_deg[static_cast<std::size_t>(of)]);
     }
   }
 
@@ -351,10 +348,7 @@ struct AuditionPipeline::Impl {
 
   std::vector<InterauralBin> gcc_bins(const StftFrame& frame) {
     push_full_band(frame);
-    std::vector<InterauralBin> sum = gcc_frames.front();
-    for (std::size_t f = 1; f < gcc_frames.size(); ++f)
-      for (std::size_t i = 0; i < sum.size(); ++i) accumulate(sum[i], gcc_frames[f][i]);
-    return sum;
+    return full_band_for(std::numeric_limits<double>::quiet_NaN());
   }
 
   // The track's comb evidence after this frame: the bins nearest n F0 (n = 1, 2, ... within the

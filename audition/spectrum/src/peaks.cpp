@@ -154,4 +154,21 @@ void PeakDetector::process(const StftFrame& frame, PeakFrame& out) {
   }
 }
 
+void nearest_peaks(std::span<const SpectralPeak> peaks, int first_bin, int lobe_bins,
+                   std::vector<int>& nearest, std::vector<int>& distance) {
+  const int bins = static_cast<int>(nearest.size());
+  std::fill(nearest.begin(), nearest.end(), -1);
+  distance.assign(nearest.size(), lobe_bins + 1);
+  for (std::size_t p = 0; p < peaks.size(); ++p) {
+    const int centre = peaks[p].bin - first_bin;
+    for (int k = std::max(0, centre - lobe_bins); k <= std::min(bins - 1, centre + lobe_bins);
+         ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (std::abs(k - centre) >= distance[i]) continue;
+      distance[i] = std::abs(k - centre);
+      nearest[i] = static_cast<int>(p);
+    }
+  }
+}
+
 }  // namespace sigtrack::audition

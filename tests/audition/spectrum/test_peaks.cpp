@@ -100,6 +100,19 @@ TEST(Peaks, AHarmonicComplexGivesOnePeakPerHarmonicWithItsInterauralPhase) {
   EXPECT_LE(extra, 3 * checked / 5) << "noise peaks in " << checked << " frames";
 }
 
+// nearest_peaks: peaks at bins 10, 12 and 20, lobes of +-2 bins, bins 8..23. Bin 11 is as near
+// 10 as 12 (the first wins), 13 and 14 are 12's, 15-17 no peak's, 18-22 20's, 23 beyond it.
+TEST(Peaks, EachBinBelongsToTheNearestPeakWithinItsLobe) {
+  std::vector<SpectralPeak> peaks(3);
+  peaks[0].bin = 10;
+  peaks[1].bin = 12;
+  peaks[2].bin = 20;
+  std::vector<int> nearest(16, 7), distance;
+  nearest_peaks(peaks, 8, 2, nearest, distance);
+  const std::vector<int> expected = {0, 0, 0, 0, 1, 1, 1, -1, -1, -1, 2, 2, 2, 2, 2, -1};
+  EXPECT_EQ(nearest, expected);
+}
+
 TEST(Peaks, OnlyThe90HzTo3kHzBandPasses) {
   // Partials at 50, 100, 2900 and 3100 Hz (50 and 100 are 4.3 bins apart: two main lobes):
   // 100 and 2900 are peaks, 50 and 3100 are not. Checked from 1 s after their onset, when the

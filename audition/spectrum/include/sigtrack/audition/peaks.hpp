@@ -38,6 +38,12 @@ struct SpectralPeak {
   std::complex<double> right;  // X_R likewise
 };
 
+// Each bin first_bin + i (i < nearest.size(), `nearest` sized by the caller) within lobe_bins of a
+// peak (a Hann main lobe is +-2 bins): the index in `peaks` of the nearest one, the first of two
+// equally near; -1 for a bin no peak's lobe reaches. `distance` is scratch.
+void nearest_peaks(std::span<const SpectralPeak> peaks, int first_bin, int lobe_bins,
+                   std::vector<int>& nearest, std::vector<int>& distance);
+
 struct PeakFrame {
   std::uint64_t frame_index = 0;
   std::uint64_t first_sample_index = 0;
