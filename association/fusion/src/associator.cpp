@@ -19,6 +19,20 @@ bool older(const Stream& a, const Stream& b) {
   return a.start_ns() != b.start_ns() ? a.start_ns() < b.start_ns() : a.id() < b.id();
 }
 
+// The association's most accurate member by location (stereo, then face, then sound) among
+// those `keep` accepts; nullptr if none.
+template <class Keep>
+const Stream* most_accurate_member(const StreamFormation& formation, const AssociationStream& a,
+                                   Keep keep) {
+  const Stream* best = nullptr;
+  for (const auto k : a.members) {
+    const Stream* s = formation.find(k);
+    if (s == nullptr || !keep(*s)) continue;
+    if (best == nullptr || location_rank(s->modality()) < location_rank(best->modality())) best = s;
+  }
+  return best;
+}
+
 }  // namespace
 
 int location_rank(Modality m) {
@@ -471,14 +485,9 @@ void Associator::inter_level(Nanos t_ns) {
     // member), where a live sound stream must be to take the dormant one's place.
     const Stream* seen = nullptr;
     if (stale_sound != nullptr && settings_.association.speaker_follows_sound_near_seen_place) {
-      for (const auto k : g->members) {
-        const Stream* m = formation_.find(k);
-        if (m == nullptr ||
-            (m->modality() != Modality::kFace && m->modality() != Modality::kStereo))
-          continue;
-        if (seen == nullptr || location_rank(m->modality()) < location_rank(seen->modality()))
-          seen = m;
-      }
+      seen = most_accurate_member(formation_, *g, [](const Stream& m) {
+        return m.modality() == Modality::kFace || m.modality() == Modality::kStereo;
+      });
     }
     Stream* best = nullptr;
     Stream* named = nullptr;
@@ -528,13 +537,9 @@ void Associator::deassociate_diverged(Nanos t_ns) {
   for (auto& a : associations_) {
     if (a.ended) continue;
     // The reference: the most accurate live located member.
-    Stream* anchor = nullptr;
-    for (const auto k : a.members) {
-      Stream* s = formation_.find(k);
-      if (s == nullptr || s->modality() == Modality::kSpeaker || !live(*s, t_ns)) continue;
-      if (anchor == nullptr || location_rank(s->modality()) < location_rank(anchor->modality()))
-        anchor = s;
-    }
+    const Stream* anchor = most_accurate_member(formation_, a, [&](const Stream& s) {
+      return s.modality() != Modality::kSpeaker && live(s, t_ns);
+    });
     if (anchor == nullptr) continue;
     const Position ref = anchor->position_at(t_ns);
     std::vector<std::uint64_t> leaving;
