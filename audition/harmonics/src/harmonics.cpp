@@ -257,14 +257,6 @@ class Grouper {
 
 }  // namespace
 
-NearestHarmonic nearest_harmonic(double ratio) {
-  // Peak-to-F0 ratios are positive: truncating ratio + 0.5 is std::round there, without the
-  // libm call that was a tenth of the grouping's time (candidates x peaks per frame).
-  const double n = ratio >= 0.0 && ratio < 1e9 ? static_cast<double>(static_cast<long>(ratio + 0.5))
-                                               : std::round(ratio);
-  return {static_cast<int>(n), std::abs(ratio - n)};
-}
-
 std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
                                            const GroupingConfig& config,
                                            std::span<const double> prior_f0_hz,

@@ -142,6 +142,58 @@ float MultiF0Estimator::salience(std::size_t tau_index) const {
   return s;
 }
 
+// salience(t) for every tau, four at a time: each tau's sum keeps salience()'s order (the same
+// float, to the bit), and four independent sums hide the latency of one long chain of adds.
+void MultiF0Estimator::all_saliences(std::vector<float>& out) const {
+  const std::size_t n = f0s_.size();
+  out.resize(n);
+  const Partial* partials = partials_.data();
+  const float* maxima = maxima_.data();
+  const auto tail = [&](std::size_t from, std::size_t to, float s) {
+    for (std::size_t i = from; i < to; ++i) s += partials[i].weight * maxima[partials[i].read];
+    return s;
+  };
+  std::size_t t = 0;
+  for (; t + 4 <= n; t += 4) {
+    const std::size_t* first = &first_partial_[t];
+    const std::size_t common = std::min(
+        {first[1] - first[0], first[2] - first[1], first[3] - first[2], first[4] - first[3]});
+    const Partial* p0 = partials + first[0];
+    const Partial* p1 = partials + first[1];
+    const Partial* p2 = partials + first[2];
+    const Partial* p3 = partials + first[3];
+    float s0 = 0.0F;
+    float s1 = 0.0F;
+    float s2 = 0.0F;
+    float s3 = 0.0F;
+    for (std::size_t i = 0; i < common; ++i) {
+      s0 += p0[i].weight * maxima[p0[i].read];
+      s1 += p1[i].weight * maxima[p1[i].read];
+      s2 += p2[i].weight * maxima[p2[i].read];
+      s3 += p3[i].weight * maxima[p3[i].read];
+    }
+    out[t] = tail(first[0] + common, first[1], s0);
+    out[t + 1] = tail(first[1] + common, first[2], s1);
+    out[t + 2] = tail(first[2] + common, first[3], s2);
+    out[t + 3] = tail(first[3] + common, first[4], s3);
+  }
+  for (; t < n; ++t) out[t] = salience(t);
+}
+
+// leaders_ = the kLeaders taus of the largest first salience, by one insertion pass (most taus
+// fall below the last leader at once).
+void MultiF0Estimator::first_leaders() {
+  leaders_.clear();
+  for (std::size_t t = 0; t < first_salience_.size(); ++t) {
+    const float s = first_salience_[t];
+    if (leaders_.size() == kLeaders && !(s > first_salience_[leaders_.back()])) continue;
+    if (leaders_.size() == kLeaders) leaders_.pop_back();
+    auto at = leaders_.end();
+    while (at != leaders_.begin() && first_salience_[*(at - 1)] < s) --at;
+    leaders_.insert(at, t);
+  }
+}
+
 std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum, int max_f0s,
                                                    double min_separation) {
   std::vector<F0Estimate> found;
@@ -163,15 +215,36 @@ std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum,
     std::size_t best_index = f0s_.size();
     double best = 0.0;
     make_window_maxima();
-    for (std::size_t t = 0; t < f0s_.size(); ++t) {
-      if (!found.empty() && std::any_of(found.begin(), found.end(), [&](const F0Estimate& e) {
-            return std::abs(f0s_[t] - e.f0_hz) < min_separation * e.f0_hz;
-          }))
-        continue;  // a voice's leftover partials: the grouper would drop it as a duplicate
-      const double s = static_cast<double>(salience(t));
-      if (s > best) {
+    const auto excluded = [&](std::size_t t) {
+      // a voice's leftover partials: the grouper would drop it as a duplicate
+      return std::any_of(found.begin(), found.end(), [&](const F0Estimate& e) {
+        return std::abs(f0s_[t] - e.f0_hz) < min_separation * e.f0_hz;
+      });
+    };
+    // The first index of the largest salience wins, as in a plain sweep.
+    const auto consider = [&](std::size_t t, double s) {
+      if (s > best || (s == best && s > 0.0 && t < best_index)) {
         best = s;
         best_index = t;
+      }
+    };
+    if (j == 1) {
+      all_saliences(first_salience_);
+      for (std::size_t t = 0; t < f0s_.size(); ++t) {
+        consider(t, static_cast<double>(first_salience_[t]));
+      }
+    } else {
+      // The residual never exceeds the whitened spectrum and every weight is positive, so no
+      // tau's salience exceeds its first sweep's (float sums are monotone too): a tau whose first
+      // salience is below the best so far cannot win. The best first saliences are tried first to
+      // set that bar; the winner is the plain sweep's, to the bit.
+      if (j == 2) first_leaders();
+      for (const std::size_t t : leaders_) {
+        if (!excluded(t)) consider(t, static_cast<double>(salience(t)));
+      }
+      for (std::size_t t = 0; t < f0s_.size(); ++t) {
+        if (static_cast<double>(first_salience_[t]) < best || excluded(t)) continue;
+        consider(t, static_cast<double>(salience(t)));
       }
     }
     if (best_index == f0s_.size() || !(best > 0.0)) break;

@@ -102,7 +102,8 @@ double TabulatedModel::lookup(const std::vector<double>& values, double azimuth_
            f.weight * values[t.index(row, f.k0 + 1)];
   };
   const double v0 = at_frequency(a0);
-  return a1 == a0 ? v0 : (1.0 - aw) * v0 + aw * at_frequency(a1);
+  // On a grid row (the localizers' hypotheses are the table's rows) the next row has weight 0.
+  return a1 == a0 || aw == 0.0 ? v0 : (1.0 - aw) * v0 + aw * at_frequency(a1);
 }
 
 double TabulatedModel::ipd_rad(double azimuth_deg, double frequency_hz) const {

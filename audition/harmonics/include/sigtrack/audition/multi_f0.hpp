@@ -78,6 +78,7 @@ class MultiF0Estimator {
   void make_tables(std::size_t bins);
   void make_window_maxima();
   float salience(std::size_t tau_index) const;
+  void all_saliences(std::vector<float>& out) const;
 
   double f0_min_hz_;
   double f0_max_hz_;
@@ -95,6 +96,10 @@ class MultiF0Estimator {
   std::vector<float> whitened_;
   std::vector<float> residual_;
   std::vector<float> detected_;
+  void first_leaders();
+  static constexpr std::size_t kLeaders = 8;  // first-sweep leaders, tried first after the first F0
+  std::vector<float> first_salience_;         // per tau, from the first F0's sweep: an upper bound
+  std::vector<std::size_t> leaders_;
 };
 
 void validate(const SalienceConfig& config);
