@@ -14,7 +14,7 @@ PACKAGES=(
   libboost-dev libboost-system-dev libasound2-dev alsa-utils libsndfile1-dev libssl-dev
   # serialization, config, command lines, logging
   libprotobuf-dev protobuf-compiler libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
-  nlohmann-json3-dev
+  nlohmann-json3-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real data used by tests (see ../shared/DATA.md); opencv-data: the face cascades (sig-face)

@@ -184,13 +184,15 @@ void MultiF0Estimator::all_saliences(std::vector<float>& out) const {
 // fall below the last leader at once).
 void MultiF0Estimator::first_leaders() {
   leaders_.clear();
+  float bar = -1.0F;  // the last leader's salience once there are kLeaders (saliences are >= 0)
   for (std::size_t t = 0; t < first_salience_.size(); ++t) {
     const float s = first_salience_[t];
-    if (leaders_.size() == kLeaders && !(s > first_salience_[leaders_.back()])) continue;
+    if (!(s > bar)) continue;
     if (leaders_.size() == kLeaders) leaders_.pop_back();
     auto at = leaders_.end();
     while (at != leaders_.begin() && first_salience_[*(at - 1)] < s) --at;
     leaders_.insert(at, t);
+    if (leaders_.size() == kLeaders) bar = first_salience_[leaders_.back()];
   }
 }
 

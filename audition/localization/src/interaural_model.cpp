@@ -83,15 +83,21 @@ TabulatedModel::FrequencyPoint TabulatedModel::frequency_point(double frequency_
   return p;
 }
 
-double TabulatedModel::lookup(const std::vector<double>& values, double azimuth_deg,
-                              const FrequencyPoint& f, bool phase) const {
+TabulatedModel::AzimuthPoint TabulatedModel::azimuth_point(double azimuth_deg) const {
   const InterauralTable& t = table_;
   // Azimuth: linear between the two neighbouring rows, clamped to the grid.
   double ai = t.azimuth_count > 1 ? (azimuth_deg - t.azimuth_min_deg) / t.azimuth_step_deg : 0.0;
   ai = std::clamp(ai, 0.0, static_cast<double>(t.azimuth_count - 1));
-  const int a0 = std::min(static_cast<int>(ai), std::max(t.azimuth_count - 2, 0));
-  const int a1 = std::min(a0 + 1, t.azimuth_count - 1);
-  const double aw = ai - a0;
+  AzimuthPoint p;
+  p.a0 = std::min(static_cast<int>(ai), std::max(t.azimuth_count - 2, 0));
+  p.a1 = std::min(p.a0 + 1, t.azimuth_count - 1);
+  p.weight = ai - p.a0;
+  return p;
+}
+
+double TabulatedModel::lookup(const std::vector<double>& values, const AzimuthPoint& a,
+                              const FrequencyPoint& f, bool phase) const {
+  const InterauralTable& t = table_;
   // Frequency: linear between columns; above the table, see the header.
   auto at_frequency = [&](int row) {
     if (f.above) {
@@ -101,17 +107,18 @@ double TabulatedModel::lookup(const std::vector<double>& values, double azimuth_
     return (1.0 - f.weight) * values[t.index(row, f.k0)] +
            f.weight * values[t.index(row, f.k0 + 1)];
   };
-  const double v0 = at_frequency(a0);
+  const double v0 = at_frequency(a.a0);
   // On a grid row (the localizers' hypotheses are the table's rows) the next row has weight 0.
-  return a1 == a0 || aw == 0.0 ? v0 : (1.0 - aw) * v0 + aw * at_frequency(a1);
+  return a.a1 == a.a0 || a.weight == 0.0 ? v0
+                                         : (1.0 - a.weight) * v0 + a.weight * at_frequency(a.a1);
 }
 
 double TabulatedModel::ipd_rad(double azimuth_deg, double frequency_hz) const {
-  return lookup(table_.ipd_rad, azimuth_deg, frequency_point(frequency_hz), true);
+  return lookup(table_.ipd_rad, azimuth_point(azimuth_deg), frequency_point(frequency_hz), true);
 }
 
 double TabulatedModel::iid_db(double azimuth_deg, double frequency_hz) const {
-  return lookup(table_.iid_db, azimuth_deg, frequency_point(frequency_hz), false);
+  return lookup(table_.iid_db, azimuth_point(azimuth_deg), frequency_point(frequency_hz), false);
 }
 
 void TabulatedModel::at_frequency(double frequency_hz, std::span<const double> azimuths_deg,
@@ -119,8 +126,9 @@ void TabulatedModel::at_frequency(double frequency_hz, std::span<const double> a
                                   std::span<double> iid_db_out) const {
   const FrequencyPoint f = frequency_point(frequency_hz);
   for (std::size_t i = 0; i < azimuths_deg.size(); ++i) {
-    ipd_rad_out[i] = lookup(table_.ipd_rad, azimuths_deg[i], f, true);
-    if (!iid_db_out.empty()) iid_db_out[i] = lookup(table_.iid_db, azimuths_deg[i], f, false);
+    const AzimuthPoint a = azimuth_point(azimuths_deg[i]);
+    ipd_rad_out[i] = lookup(table_.ipd_rad, a, f, true);
+    if (!iid_db_out.empty()) iid_db_out[i] = lookup(table_.iid_db, a, f, false);
   }
 }
 

@@ -221,7 +221,9 @@ std::vector<double> GccPhatLocalizer::steered_response(const FixedBins& table,
   for (std::size_t k = 0; k < bins.size(); ++k) {
     const double f = table.frequencies_hz[k];
     if (f < config_.gcc_phat_min_hz || f > config_.gcc_phat_max_hz) continue;
-    const double magnitude = std::abs(bins[k].cross);
+    // sqrt(norm): hypot's care for overflow costs a tenth of the sweep, and an audio
+    // cross-spectrum is far from double's range.
+    const double magnitude = std::sqrt(std::norm(bins[k].cross));
     if (!(magnitude > 0.0)) continue;
     // cos(arg C - ipd) = (Re C cos ipd + Im C sin ipd) / |C|.
     const double c = bins[k].cross.real() / magnitude;

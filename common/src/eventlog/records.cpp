@@ -3,7 +3,9 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/util/json_util.h>
 
-#include <boost/crc.hpp>
+#include <zlib.h>
+
+#include <algorithm>
 #include <climits>
 #include <stdexcept>
 #include <utility>
@@ -86,9 +88,15 @@ std::optional<std::string> invalid_reason(const EventRecord& record) {
 }  // namespace detail
 
 std::uint32_t payload_crc32(std::string_view payload) {
-  boost::crc_32_type crc;
-  crc.process_bytes(payload.data(), payload.size());
-  return crc.checksum();
+  // zlib's crc32 reads several bytes a step where Boost's crc_32_type reads one.
+  uLong crc = crc32(0L, Z_NULL, 0);
+  const auto* bytes = reinterpret_cast<const Bytef*>(payload.data());
+  for (std::size_t done = 0; done < payload.size();) {
+    const auto n = static_cast<uInt>(std::min<std::size_t>(payload.size() - done, 1U << 30));
+    crc = crc32(crc, bytes + done, n);
+    done += n;
+  }
+  return static_cast<std::uint32_t>(crc);
 }
 
 EventRecord make_record(const google::protobuf::Message& event, clock::Nanos arrival_time_ns,

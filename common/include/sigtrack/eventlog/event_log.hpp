@@ -163,8 +163,8 @@ std::unique_ptr<google::protobuf::Message> parse_event(const EventRecord& record
 v1::LogEnvelope to_envelope(const EventRecord& record);
 EventRecord from_envelope(const v1::LogEnvelope& envelope);
 
-// CRC-32 of a payload as stored in LogRecord.payload_crc32 (boost::crc_32_type: the zlib /
-// ISO-HDLC CRC, check value 0xCBF43926 for "123456789").
+// CRC-32 of a payload as stored in LogRecord.payload_crc32 (zlib's crc32: the ISO-HDLC CRC,
+// check value 0xCBF43926 for "123456789").
 std::uint32_t payload_crc32(std::string_view payload);
 
 // One .jsonl line (no trailing newline) and back. Throw std::invalid_argument with the reason.

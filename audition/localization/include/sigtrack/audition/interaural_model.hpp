@@ -102,7 +102,14 @@ class TabulatedModel final : public InterauralModel {
     double weight;  // of column k0 + 1
   };
   FrequencyPoint frequency_point(double frequency_hz) const;
-  double lookup(const std::vector<double>& values, double azimuth_deg, const FrequencyPoint& f,
+  // Where an azimuth falls between the table's rows.
+  struct AzimuthPoint {
+    int a0 = 0;
+    int a1 = 0;
+    double weight = 0.0;  // of row a1
+  };
+  AzimuthPoint azimuth_point(double azimuth_deg) const;
+  double lookup(const std::vector<double>& values, const AzimuthPoint& a, const FrequencyPoint& f,
                 bool phase) const;
   InterauralTable table_;
 };
