@@ -140,9 +140,23 @@ class Grouper {
     const auto first = std::partition_point(
         peaks_.begin(), peaks_.end(),
         [lowest_hz](const SpectralPeak& p) { return p.frequency_hz < lowest_hz; });
+    // Harmonic n's window, (n -+ tol) F0, widened by far more than rounding: a peak outside
+    // every window is within tol of no harmonic, and needs no division (most peaks are).
+    constexpr double kSlack = 1e-9;
+    int window = 1;
+    double window_lo_hz = (1.0 - tol) * f0 * (1.0 - kSlack);
+    double window_hi_hz = (1.0 + tol) * f0 * (1.0 + kSlack);
     for (auto j = static_cast<std::size_t>(first - peaks_.begin()); j < peaks_.size(); ++j) {
-      const NearestHarmonic h = nearest_harmonic(peaks_[j].frequency_hz / f0);
-      if (h.number > max_n) break;  // peaks ascend: every later one is above max_n too
+      const double f_hz = peaks_[j].frequency_hz;
+      while (f_hz > window_hi_hz && window <= max_n) {
+        ++window;
+        window_lo_hz = (window - tol) * f0 * (1.0 - kSlack);
+        window_hi_hz = (window + tol) * f0 * (1.0 + kSlack);
+      }
+      if (window > max_n) break;  // peaks ascend: every later one is above max_n's window too
+      if (f_hz < window_lo_hz) continue;
+      const NearestHarmonic h = nearest_harmonic(f_hz / f0);
+      if (h.number > max_n) break;
       if (h.number < 1 || h.distance > tol) continue;
       const auto n = static_cast<std::size_t>(h.number);
       if (!of_source(j)) {
