@@ -42,43 +42,67 @@ MultiF0Estimator::MultiF0Estimator(double f0_min_hz, double f0_max_hz, double ma
   }
 }
 
-void MultiF0Estimator::whiten(const BandSpectrum& s) {
+// The triangular bands' bin weights and each bin's place between band centres depend only on
+// the spectrum's geometry: made with the tables, once.
+void MultiF0Estimator::make_whitening(const BandSpectrum& s) {
   const std::size_t n = s.power.size();
-  whitened_.assign(n, 0.0F);
-  // sigma_b over each triangular band that has bins; gamma_b = sigma_b^(nu - 1).
-  std::vector<double> centre_bin;
-  std::vector<double> gamma;
+  bands_.clear();
+  band_weights_.clear();
   for (int b = 0; b < kBands; ++b) {
     const double lo = band_centre_hz(b - 1) / s.bin_hz - s.first_bin;
     const double c = band_centre_hz(b) / s.bin_hz - s.first_bin;
     const double hi = band_centre_hz(b + 1) / s.bin_hz - s.first_bin;
     if (c < 0.0 || c > static_cast<double>(n - 1)) continue;
-    double sum = 0.0;
-    double weight = 0.0;
+    WhiteningBand band;
+    band.centre_bin = c;
+    band.first_weight = band_weights_.size();
     const auto k_lo = static_cast<std::size_t>(std::max(0.0, std::ceil(lo)));
     const auto k_hi = std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor(hi))));
     for (std::size_t k = k_lo; k <= k_hi; ++k) {
       const double x = static_cast<double>(k);
       const double h = x <= c ? (x - lo) / (c - lo) : (hi - x) / (hi - c);
       if (h <= 0.0) continue;
-      sum += h * static_cast<double>(s.power[k]);
-      weight += h;
+      band_weights_.push_back({k, h});
+      band.weight += h;
     }
-    if (weight <= 0.0) continue;
-    const double sigma = std::sqrt(sum / weight);
-    centre_bin.push_back(c);
-    gamma.push_back(sigma > 0.0 ? std::pow(sigma, config_.whitening_nu - 1.0) : 0.0);
+    band.end_weight = band_weights_.size();
+    if (band.weight <= 0.0) {
+      band_weights_.resize(band.first_weight);
+      continue;
+    }
+    bands_.push_back(band);
   }
-  if (gamma.empty()) return;
+  bin_band_.assign(n, {0, 0.0});
+  if (bands_.empty()) return;
   std::size_t b = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = static_cast<double>(k);
-    while (b + 1 < centre_bin.size() && centre_bin[b + 1] < x) ++b;
-    double g = gamma[b];
-    if (x > centre_bin[b] && b + 1 < centre_bin.size()) {
-      const double t = (x - centre_bin[b]) / (centre_bin[b + 1] - centre_bin[b]);
-      g = (1.0 - t) * gamma[b] + t * gamma[b + 1];
+    while (b + 1 < bands_.size() && bands_[b + 1].centre_bin < x) ++b;
+    double t = 0.0;  // weight of band b + 1
+    if (x > bands_[b].centre_bin && b + 1 < bands_.size()) {
+      t = (x - bands_[b].centre_bin) / (bands_[b + 1].centre_bin - bands_[b].centre_bin);
     }
+    bin_band_[k] = {b, t};
+  }
+}
+
+void MultiF0Estimator::whiten(const BandSpectrum& s) {
+  const std::size_t n = s.power.size();
+  whitened_.assign(n, 0.0F);
+  // sigma_b over each triangular band that has bins; gamma_b = sigma_b^(nu - 1).
+  gamma_.clear();
+  for (const WhiteningBand& band : bands_) {
+    double sum = 0.0;
+    for (std::size_t i = band.first_weight; i < band.end_weight; ++i) {
+      sum += band_weights_[i].h * static_cast<double>(s.power[band_weights_[i].bin]);
+    }
+    const double sigma = std::sqrt(sum / band.weight);
+    gamma_.push_back(sigma > 0.0 ? std::pow(sigma, config_.whitening_nu - 1.0) : 0.0);
+  }
+  if (gamma_.empty()) return;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto [b, t] = bin_band_[k];
+    const double g = t > 0.0 ? (1.0 - t) * gamma_[b] + t * gamma_[b + 1] : gamma_[b];
     whitened_[k] = static_cast<float>(g * std::sqrt(std::max(0.0F, s.power[k])));
   }
 }
@@ -207,6 +231,7 @@ std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum,
     bin_hz_ = spectrum.bin_hz;
     first_bin_ = spectrum.first_bin;
     make_tables(spectrum.power.size());
+    make_whitening(spectrum);
   }
   whiten(spectrum);
   residual_ = whitened_;

@@ -74,6 +74,7 @@ class MultiF0Estimator {
     std::uint32_t read = 0;  // maxima_[read] = the largest residual bin in kappa
     float weight = 0.0F;     // g(tau, m)
   };
+  void make_whitening(const BandSpectrum& spectrum);
   void whiten(const BandSpectrum& spectrum);
   void make_tables(std::size_t bins);
   void make_window_maxima();
@@ -93,6 +94,24 @@ class MultiF0Estimator {
   std::vector<Partial> partials_;
   std::size_t max_width_ = 0;  // the widest kappa, in bins - 1
   std::vector<float> maxima_;
+  struct WhiteningBand {  // §2.1's triangular band b, with its bins' weights in band_weights_
+    double centre_bin = 0.0;
+    double weight = 0.0;  // the sum of its bins' weights
+    std::size_t first_weight = 0;
+    std::size_t end_weight = 0;
+  };
+  struct BinWeight {
+    std::size_t bin = 0;
+    double h = 0.0;
+  };
+  struct BinBand {  // a bin's gamma: (1 - t) gamma_b + t gamma_{b+1}
+    std::size_t band = 0;
+    double t = 0.0;
+  };
+  std::vector<WhiteningBand> bands_;
+  std::vector<BinWeight> band_weights_;
+  std::vector<BinBand> bin_band_;
+  std::vector<double> gamma_;
   std::vector<float> whitened_;
   std::vector<float> residual_;
   std::vector<float> detected_;
