@@ -11,4 +11,4 @@ sigtrack_add_module_part(audition localization
     src/localizer.cpp
     src/direction_clusters.cpp
   DEPS sigtrack::config sigtrack::geometry
-  PRIVATE_DEPS Boost::headers PkgConfig::MYSOFA PkgConfig::FFTW3F yaml-cpp)
+  PRIVATE_DEPS Boost::headers PkgConfig::MYSOFA PkgConfig::FFTW3F yaml-cpp Eigen3::Eigen)

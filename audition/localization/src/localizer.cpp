@@ -1,5 +1,6 @@
 #include "sigtrack/audition/localizer.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
@@ -216,26 +217,34 @@ std::vector<double> GccPhatLocalizer::steered_response(const FixedBins& table,
   if (bins.size() != table.frequencies_hz.size())
     throw std::invalid_argument("GccPhatLocalizer: bins do not match the fixed-bin table");
   const std::size_t na = azimuths_.size();
-  std::vector<double> score(na, 0.0);
+  const std::size_t nb = bins.size();
+  // cos(arg C - ipd) = (Re C cos ipd + Im C sin ipd) / |C|: per azimuth, two dot products over
+  // the bins (an absent bin weighs 0), i.e. the tables' transposes times the bins' unit phases.
+  Eigen::VectorXd unit_re = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nb));
+  Eigen::VectorXd unit_im = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nb));
   int n = 0;
-  for (std::size_t k = 0; k < bins.size(); ++k) {
+  for (std::size_t k = 0; k < nb; ++k) {
     const double f = table.frequencies_hz[k];
     if (f < config_.gcc_phat_min_hz || f > config_.gcc_phat_max_hz) continue;
     // sqrt(norm): hypot's care for overflow costs a tenth of the sweep, and an audio
     // cross-spectrum is far from double's range.
     const double magnitude = std::sqrt(std::norm(bins[k].cross));
     if (!(magnitude > 0.0)) continue;
-    // cos(arg C - ipd) = (Re C cos ipd + Im C sin ipd) / |C|.
-    const double c = bins[k].cross.real() / magnitude;
-    const double s = bins[k].cross.imag() / magnitude;
-    const double* cos_row = &table.cos_ipd[k * na];
-    const double* sin_row = &table.sin_ipd[k * na];
-    for (std::size_t i = 0; i < na; ++i) score[i] += c * cos_row[i] + s * sin_row[i];
+    unit_re[static_cast<Eigen::Index>(k)] = bins[k].cross.real() / magnitude;
+    unit_im[static_cast<Eigen::Index>(k)] = bins[k].cross.imag() / magnitude;
     ++n;
   }
-  if (n > 0) {
-    for (double& v : score) v /= n;
-  }
+  std::vector<double> score(na, 0.0);
+  if (n == 0) return score;
+  using Table = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const auto rows = static_cast<Eigen::Index>(nb);
+  const auto cols = static_cast<Eigen::Index>(na);
+  const Eigen::Map<const Table> cos_ipd(table.cos_ipd.data(), rows, cols);
+  const Eigen::Map<const Table> sin_ipd(table.sin_ipd.data(), rows, cols);
+  Eigen::Map<Eigen::VectorXd> out(score.data(), cols);
+  out.noalias() = cos_ipd.transpose() * unit_re;
+  out.noalias() += sin_ipd.transpose() * unit_im;
+  out /= static_cast<double>(n);
   return score;
 }
 

@@ -143,12 +143,18 @@ void Stft::emit_frame(const FrameSink& sink) {
   for (std::size_t c = 0; c < ring_.size(); ++c) {
     const std::vector<float>& r = ring_[c];
     // Windowed sample i goes to FFT input (i + N/2) mod N: the phase reference is the centre.
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t src = ring_start + i;
-      if (src >= n) src -= n;
-      std::size_t dst = i + half;
-      if (dst >= n) dst -= n;
-      t[dst] = r[src] * scaled_window_[i];
+    // In runs of i where neither the ring index nor the FFT index wraps, one plain loop each.
+    const std::size_t ring_wrap = n - ring_start;  // i where the ring index wraps
+    std::size_t cuts[4] = {0, std::min(ring_wrap, half), std::max(ring_wrap, half), n};
+    if (ring_wrap >= n) cuts[1] = cuts[2] = half;
+    for (std::size_t s = 0; s + 1 < 4; ++s) {
+      const std::size_t from = cuts[s];
+      const std::size_t to = cuts[s + 1];
+      if (from >= to) continue;
+      const float* src = r.data() + (ring_start + from) % n;
+      float* dst = t + (from + half) % n;
+      const float* w = scaled_window_.data() + from;
+      for (std::size_t k = 0; k < to - from; ++k) dst[k] = src[k] * w[k];
     }
     fft_.forward();
     std::copy(fft_.freq(), fft_.freq() + b,
