@@ -255,7 +255,11 @@ std::vector<F0Estimate> MultiF0Estimator::estimate(const BandSpectrum& spectrum,
         best_index = t;
       }
     };
-    if (j == 1) {
+    if (exhaustive_) {
+      for (std::size_t t = 0; t < f0s_.size(); ++t) {
+        if (!excluded(t)) consider(t, static_cast<double>(salience(t)));
+      }
+    } else if (j == 1) {
       all_saliences(first_salience_);
       for (std::size_t t = 0; t < f0s_.size(); ++t) {
         consider(t, static_cast<double>(first_salience_[t]));

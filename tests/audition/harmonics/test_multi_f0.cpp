@@ -85,6 +85,38 @@ TEST(MultiF0, TwoVoicesTalkingTogetherAreTheFirstTwoFound) {
   }
 }
 
+TEST(MultiF0, BoundedSweepsFindWhatThePlainSearchFinds) {
+  // After the first F0 the estimator skips taus whose first salience cannot win, and sums the
+  // first sweep four taus at a time; the F0s and their saliences must be the plain search's
+  // exactly (same floats), on spectra of one to three voices among chance peaks.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> f0_of(85.0, 390.0);
+  std::uniform_real_distribution<double> where(90.0, 2990.0);
+  std::uniform_real_distribution<double> gain_db(-12.0, 0.0);
+  int second_f0s = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Spectrum s;
+    const int voices = 1 + trial % 3;
+    for (int v = 0; v < voices; ++v)
+      s.add_voice(f0_of(rng), 1, 20, std::pow(10.0, gain_db(rng) / 20.0));
+    for (int i = 0; i < 30; ++i) s.add_partial(where(rng), 0.05 + 0.1 * (i % 3));
+    for (const double separation : {0.0, 0.15}) {
+      auto bounded = estimator();
+      auto plain = estimator();
+      plain.set_exhaustive_sweeps(true);
+      const auto a = bounded.estimate(s.view(), 4, separation);
+      const auto b = plain.estimate(s.view(), 4, separation);
+      ASSERT_EQ(a.size(), b.size()) << trial;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].f0_hz, b[i].f0_hz) << trial << " #" << i;
+        EXPECT_EQ(a[i].salience, b[i].salience) << trial << " #" << i;
+      }
+      second_f0s += a.size() >= 2 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(second_f0s, 60);  // most trials reach the bounded sweeps at all
+}
+
 TEST(MultiF0, SilenceGivesNoF0) {
   Spectrum s;  // all zero above the floor
   auto e = estimator();

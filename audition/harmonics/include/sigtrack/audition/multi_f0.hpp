@@ -67,6 +67,10 @@ class MultiF0Estimator {
   std::vector<F0Estimate> estimate(const BandSpectrum& spectrum, int max_f0s,
                                    double min_separation = 0.0);
 
+  // Every sweep over every tau, one at a time: the plain search that the bounded sweeps
+  // (estimate's default) must equal to the bit. For tests and measurements.
+  void set_exhaustive_sweeps(bool on) { exhaustive_ = on; }
+
  private:
   struct Partial {           // 12 bytes: the sweep reads ~20 000 of them per voice and frame
     std::uint16_t k_lo = 0;  // kappa(tau, m), bins from the spectrum's first
@@ -81,6 +85,7 @@ class MultiF0Estimator {
   float salience(std::size_t tau_index) const;
   void all_saliences(std::vector<float>& out) const;
 
+  bool exhaustive_ = false;
   double f0_min_hz_;
   double f0_max_hz_;
   double max_hz_;
