@@ -10,7 +10,7 @@
 //             length-delimited form (a varint byte count, then the message), as written by
 //             google::protobuf::util::SerializeDelimitedToZeroCopyStream.
 //   LogRecord.payload holds the event exactly as on the wire; payload_crc32 is its CRC-32
-//   (ISO-HDLC / zlib polynomial, boost::crc_32_type), because protobuf accepts many damaged
+//   (ISO-HDLC, zlib's crc32), because protobuf accepts many damaged
 //   payloads as valid messages. The file is a valid log after every flush: whole records only.
 //
 // JSON lines (.jsonl)
