@@ -36,8 +36,21 @@ InterauralTable tabulate_sofa(const std::filesystem::path& path, const AzimuthGr
                               double max_frequency_hz) {
   int filter_length = 0;
   int err = 0;
+  // The table only needs the interaural phase and level up to a few kHz, where the file's own
+  // sampling rate serves as well as ours: open it at that rate, as measured, for resampling 710
+  // HRIR pairs from 44.1 to 48 kHz took 0.35 s of every start. Loudness normalisation (one
+  // factor for both ears) changes neither phase nor level difference: skipped too.
+  float file_rate_hz = static_cast<float>(sample_rate_hz);
+  if (MYSOFA_HRTF* header = mysofa_load(path.c_str(), &err); header != nullptr) {
+    if (err == MYSOFA_OK && header->DataSamplingRate.elements >= 1 &&
+        header->DataSamplingRate.values[0] > 0.0F)
+      file_rate_hz = header->DataSamplingRate.values[0];
+    mysofa_free(header);
+  }
+  err = 0;
   std::unique_ptr<MYSOFA_EASY, SofaCloser> easy(
-      mysofa_open(path.c_str(), static_cast<float>(sample_rate_hz), &filter_length, &err));
+      mysofa_open_advanced(path.c_str(), file_rate_hz, &filter_length, &err, false,
+                           MYSOFA_DEFAULT_NEIGH_STEP_ANGLE, MYSOFA_DEFAULT_NEIGH_STEP_RADIUS));
   if (easy == nullptr || err != MYSOFA_OK) {
     throw std::runtime_error("cannot read the SOFA file '" + path.string() + "' (libmysofa error " +
                              std::to_string(err) +
@@ -76,7 +89,7 @@ InterauralTable tabulate_sofa(const std::filesystem::path& path, const AzimuthGr
   t.azimuth_min_deg = azimuth.min_deg;
   t.azimuth_step_deg = azimuth.step_deg;
   t.azimuth_count = static_cast<int>(azimuths.size());
-  t.frequency_step_hz = static_cast<double>(sample_rate_hz) / fft_size;
+  t.frequency_step_hz = static_cast<double>(file_rate_hz) / fft_size;
   t.frequency_count =
       std::min(static_cast<int>(bins),
                static_cast<int>(std::ceil(max_frequency_hz / t.frequency_step_hz)) + 1);
@@ -84,7 +97,7 @@ InterauralTable tabulate_sofa(const std::filesystem::path& path, const AzimuthGr
   t.iid_db.assign(t.ipd_rad.size(), 0.0);
   t.description = "SOFA " + path.string() + ", elevation " + std::to_string(elevation_deg) +
                   " deg, " + std::to_string(fft_size) + "-point FFT at " +
-                  std::to_string(sample_rate_hz) + " Hz";
+                  std::to_string(static_cast<int>(file_rate_hz)) + " Hz";
 
   const double el = geometry::deg_to_rad(elevation_deg);
   std::vector<float> left(static_cast<std::size_t>(filter_length));
