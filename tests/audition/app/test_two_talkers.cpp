@@ -185,7 +185,7 @@ class TwoTalkers : public ::testing::TestWithParam<Condition> {};
 // Allison and Carlo, 94 for the other pairs):
 //   Allison and Carlo, KEMAR scenes, sphere model:  SNR 20 dB 62.5 / 26.2 / 21.2 %,
 //                                                   SNR 10 dB 50.0 / 22.5 / 18.8 %
-//                      sphere scenes, KEMAR model:  SNR 20 dB 61.3 / 33.8 / 20.0 %,
+//                      sphere scenes, KEMAR model:  SNR 20 dB 58.8 / 32.5 / 20.0 %,
 //                                                   SNR 10 dB 37.5 / 18.8 / 18.8 %
 //   other pairs,       KEMAR scenes, sphere model:  SNR 20 dB 45.7 / 26.6 / 18.1 %,
 //                                                   SNR 10 dB 24.5 / 11.7 / 11.7 %
@@ -229,14 +229,15 @@ TEST_P(TwoTalkers, BothReportedAtLeastToday) {
 // The harmonic steered response (method harmonic_srp, the default) on the same events, measured
 // with the pipeline of 2026-12-15 (harmonic_srp / paper / GCC-PHAT; MAE deg):
 //   Allison and Carlo, KEMAR scenes:  SNR 20 dB 4.4 / 10.9 / 3.6, SNR 10 dB 4.7 / 11.2 / 3.9
-//                      sphere scenes: SNR 20 dB 3.1 /  8.3 / 2.9, SNR 10 dB 3.4 /  9.2 / 3.5
+//                      sphere scenes: SNR 20 dB 3.4 /  8.5 / 2.8, SNR 10 dB 3.4 /  9.2 / 3.5
 //   other pairs,       KEMAR scenes:  SNR 20 dB 5.0 / 12.4 / 4.7, SNR 10 dB 3.9 / 11.4 / 4.4
-//                      sphere scenes: SNR 20 dB 3.3 /  7.4 / 3.6, SNR 10 dB 3.7 /  8.7 / 4.2
+//                      sphere scenes: SNR 20 dB 3.3 /  7.3 / 3.6, SNR 10 dB 3.8 /  8.7 / 4.2
 // (the comb alone: 5.5 / 5.3 / 4.5 / 5.5 and 5.2 / 5.2 / 3.9 / 4.3)
 // (GCC-PHAT's MAE is over the few blocks it places a talker at all; both reported: above). It
 // places the talkers better than Eq. (1)-(3) in every condition (same events, same rule: no
 // tolerance), and both talkers are reported at least at the cast's bar (Cast: today less 4-8
-// blocks).
+// blocks). Sphere scenes: the KEMAR table made from the SOFA file at its own 44.1 kHz since
+// 2026-12-15 (before, resampled to 48 kHz: both reported 61.3 %, MAE 3.1 / 3.7 deg).
 TEST_P(TwoTalkers, HarmonicSrpErrsLessThanThePaperMethod) {
   const Measured& m = measure(GetParam());
   EXPECT_LT(m.srp.mae_deg(), m.paper.mae_deg()) << GetParam().name();
