@@ -30,6 +30,10 @@ supervisor:
 # config/, or /usr/share/sigtrack/config when installed). The sensors play the bundled paper-2
 # scene in closed loop (the simulated head turns as the motor node drives it); for the robot's
 # own microphones and cameras use e.g. --input alsa:sigtrack_mics / --input v4l2:/dev/video0.
+# Names: face and speaker start without a database here, so every face and voice is "unknown".
+# To have them named, add --db with the databases of the people (sig-face / sig-speaker enroll,
+# or those scripts/demo.sh makes for the bundled scene, out/cache/paper2-two-speakers/faces.db
+# and speakers.db in the checkout: e.g. [..., --db, "${LAUNCH_DIR}/../out/cache/...", ...]).
 nodes:
   sound:       {args: [--input, "sim:${CONFIG_DIR}/scenes/paper2-two-speakers.yaml"]}
   face:        {args: [--input, "sim:${CONFIG_DIR}/scenes/paper2-two-speakers.yaml"]}
