@@ -141,7 +141,8 @@ class Grouper {
         peaks_.begin(), peaks_.end(),
         [lowest_hz](const SpectralPeak& p) { return p.frequency_hz < lowest_hz; });
     // Harmonic n's window, (n -+ tol) F0, widened by far more than rounding: a peak outside
-    // every window is within tol of no harmonic, and needs no division (most peaks are).
+    // every window is within tol of no harmonic, and needs no division (most peaks are). A peak
+    // inside window n is nearest to harmonic n (tol < 0.5): its distance is |f / F0 - n|.
     constexpr double kSlack = 1e-9;
     int window = 1;
     double window_lo_hz = (1.0 - tol) * f0 * (1.0 - kSlack);
@@ -155,10 +156,9 @@ class Grouper {
       }
       if (window > max_n) break;  // peaks ascend: every later one is above max_n's window too
       if (f_hz < window_lo_hz) continue;
-      const NearestHarmonic h = nearest_harmonic(f_hz / f0);
-      if (h.number > max_n) break;
-      if (h.number < 1 || h.distance > tol) continue;
-      const auto n = static_cast<std::size_t>(h.number);
+      const double distance = std::abs(f_hz / f0 - window);
+      if (distance > tol) continue;
+      const auto n = static_cast<std::size_t>(window);
       if (!of_source(j)) {
         masked_[n] = true;  // another direction's partial: this voice's may be under it
         continue;
@@ -169,11 +169,11 @@ class Grouper {
       }
       if (slot_[n] < 0) {
         ++count;
-      } else if (h.distance >= slot_distance_[n]) {
+      } else if (distance >= slot_distance_[n]) {
         continue;
       }
       slot_[n] = static_cast<int>(j);
-      slot_distance_[n] = h.distance;
+      slot_distance_[n] = distance;
     }
     return count;
   }
@@ -270,6 +270,14 @@ class Grouper {
 };
 
 }  // namespace
+
+NearestHarmonic nearest_harmonic(double ratio) {
+  // Peak-to-F0 ratios are positive: truncating ratio + 0.5 is std::round there, without the
+  // libm call that was a tenth of the grouping's time (candidates x peaks per frame).
+  const double n = ratio >= 0.0 && ratio < 1e9 ? static_cast<double>(static_cast<long>(ratio + 0.5))
+                                               : std::round(ratio);
+  return {static_cast<int>(n), std::abs(ratio - n)};
+}
 
 std::vector<HarmonicGroup> group_harmonics(std::span<const SpectralPeak> peaks,
                                            const GroupingConfig& config,

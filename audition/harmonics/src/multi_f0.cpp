@@ -159,10 +159,12 @@ void MultiF0Estimator::make_window_maxima() {
 
 // Eq. (3), Klapuri 2006: the weighted sum of the largest bin near each harmonic of fs / tau.
 float MultiF0Estimator::salience(std::size_t tau_index) const {
-  float s = 0.0F;
-  for (std::size_t i = first_partial_[tau_index]; i < first_partial_[tau_index + 1]; ++i) {
-    s += partials_[i].weight * maxima_[partials_[i].read];
-  }
+  return add_partials(first_partial_[tau_index], first_partial_[tau_index + 1], 0.0F);
+}
+
+// s + the weighted window maxima of partials_[from, to), in that order.
+float MultiF0Estimator::add_partials(std::size_t from, std::size_t to, float s) const {
+  for (std::size_t i = from; i < to; ++i) s += partials_[i].weight * maxima_[partials_[i].read];
   return s;
 }
 
@@ -173,10 +175,6 @@ void MultiF0Estimator::all_saliences(std::vector<float>& out) const {
   out.resize(n);
   const Partial* partials = partials_.data();
   const float* maxima = maxima_.data();
-  const auto tail = [&](std::size_t from, std::size_t to, float s) {
-    for (std::size_t i = from; i < to; ++i) s += partials[i].weight * maxima[partials[i].read];
-    return s;
-  };
   std::size_t t = 0;
   for (; t + 4 <= n; t += 4) {
     const std::size_t* first = &first_partial_[t];
@@ -196,10 +194,10 @@ void MultiF0Estimator::all_saliences(std::vector<float>& out) const {
       s2 += p2[i].weight * maxima[p2[i].read];
       s3 += p3[i].weight * maxima[p3[i].read];
     }
-    out[t] = tail(first[0] + common, first[1], s0);
-    out[t + 1] = tail(first[1] + common, first[2], s1);
-    out[t + 2] = tail(first[2] + common, first[3], s2);
-    out[t + 3] = tail(first[3] + common, first[4], s3);
+    out[t] = add_partials(first[0] + common, first[1], s0);
+    out[t + 1] = add_partials(first[1] + common, first[2], s1);
+    out[t + 2] = add_partials(first[2] + common, first[3], s2);
+    out[t + 3] = add_partials(first[3] + common, first[4], s3);
   }
   for (; t < n; ++t) out[t] = salience(t);
 }

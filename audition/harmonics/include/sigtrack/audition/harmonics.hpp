@@ -20,7 +20,6 @@
 // of that voice (its upper harmonics smeared by a glide within the window): its peaks are taken
 // and it is dropped. Repeat up to max_groups.
 
-#include <cmath>
 #include <span>
 #include <vector>
 
@@ -34,14 +33,7 @@ struct NearestHarmonic {
   int number = 0;
   double distance = 0.0;
 };
-// Inline: the grouper calls it for every candidate F0 and peak of a frame.
-inline NearestHarmonic nearest_harmonic(double ratio) {
-  // Peak-to-F0 ratios are positive: truncating ratio + 0.5 is std::round there, without the
-  // libm call that was a tenth of the grouping's time (candidates x peaks per frame).
-  const double n = ratio >= 0.0 && ratio < 1e9 ? static_cast<double>(static_cast<long>(ratio + 0.5))
-                                               : std::round(ratio);
-  return {static_cast<int>(n), std::abs(ratio - n)};
-}
+NearestHarmonic nearest_harmonic(double ratio);
 
 struct GroupedPeak {
   int harmonic_number = 0;  // n: the peak is the n-th harmonic of the group's F0

@@ -83,6 +83,7 @@ class MultiF0Estimator {
   void make_tables(std::size_t bins);
   void make_window_maxima();
   float salience(std::size_t tau_index) const;
+  float add_partials(std::size_t from, std::size_t to, float s) const;
   void all_saliences(std::vector<float>& out) const;
 
   bool exhaustive_ = false;
