@@ -4,7 +4,6 @@
 #include <google/protobuf/util/json_util.h>
 #include <zlib.h>
 
-#include <algorithm>
 #include <climits>
 #include <stdexcept>
 #include <utility>
@@ -87,15 +86,10 @@ std::optional<std::string> invalid_reason(const EventRecord& record) {
 }  // namespace detail
 
 std::uint32_t payload_crc32(std::string_view payload) {
-  // zlib's crc32 reads several bytes a step where Boost's crc_32_type reads one.
-  uLong crc = crc32(0L, Z_NULL, 0);
-  const auto* bytes = reinterpret_cast<const Bytef*>(payload.data());
-  for (std::size_t done = 0; done < payload.size();) {
-    const auto n = static_cast<uInt>(std::min<std::size_t>(payload.size() - done, 1U << 30));
-    crc = crc32(crc, bytes + done, n);
-    done += n;
-  }
-  return static_cast<std::uint32_t>(crc);
+  // zlib's crc32 reads several bytes a step where Boost's crc_32_type reads one; crc32_z takes
+  // a size_t length.
+  return static_cast<std::uint32_t>(crc32_z(
+      crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(payload.data()), payload.size()));
 }
 
 EventRecord make_record(const google::protobuf::Message& event, clock::Nanos arrival_time_ns,
