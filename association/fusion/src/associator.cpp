@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <utility>
 
@@ -483,11 +484,12 @@ void Associator::inter_level(Nanos t_ns) {
     const unsigned own_types = types_of(*sp) & ~(stale_sound != nullptr ? sound_bit : 0U);
     // The place a camera saw the association at last (its most accurate dormant face or stereo
     // member), where a live sound stream must be to take the dormant one's place.
-    const Stream* seen = nullptr;
+    std::optional<double> seen_deg;
     if (stale_sound != nullptr && settings_.association.speaker_follows_sound_near_seen_place) {
-      seen = most_accurate_member(formation_, *g, [](const Stream& m) {
-        return m.modality() == Modality::kFace || m.modality() == Modality::kStereo;
-      });
+      if (const Stream* seen = most_accurate_member(formation_, *g, [](const Stream& m) {
+            return m.modality() == Modality::kFace || m.modality() == Modality::kStereo;
+          }))
+        seen_deg = seen->position_at(t_ns).azimuth_deg;
     }
     Stream* best = nullptr;
     Stream* named = nullptr;
@@ -498,9 +500,8 @@ void Associator::inter_level(Nanos t_ns) {
         if (!may_associate(*sp, *so)) continue;
       } else if (so->association() == sp->association() || (own_types & types_of(*so)) != 0) {
         continue;
-      } else if (seen != nullptr && azimuth_distance_deg(so->position_at(t_ns).azimuth_deg,
-                                                         seen->position_at(t_ns).azimuth_deg) >
-                                        settings_.deassociation.max_azimuth_diff_deg) {
+      } else if (seen_deg && azimuth_distance_deg(so->position_at(t_ns).azimuth_deg, *seen_deg) >
+                                 settings_.deassociation.max_azimuth_diff_deg) {
         continue;
       }
       // Ours: a sound stream already associated with somebody else's face is not this
